@@ -81,6 +81,10 @@ pub struct PairContext {
     /// Onset overlap δ_s (m) over which the penalty force rises smoothly from zero (0: the sharp
     /// onset, force k (d_c − r) from the first overlap).
     pub onset: f64,
+    /// Overlap the pair gains over one step at its present closing speed (m, ≥ 0): the last
+    /// Δt times max(0, −v_ij·x̂_ij). A pair inside the onset is given the stiffness it reaches
+    /// there, so the time step is bounded before the pair stiffens, not one step after.
+    pub closing: f64,
 }
 
 /// The result of a pair law.
@@ -90,7 +94,9 @@ pub struct PairForce {
     pub force: f64,
     /// Potential energy stored in the pair (J; J/m in 2D), shared half and half.
     pub energy: f64,
-    /// Tangent stiffness −dF/dr (N/m; N/m² in 2D) at this distance, for the time step.
+    /// Stiffness for the time step (N/m; N/m² in 2D): the tangent −dF/dr at this distance, or
+    /// inside the onset the larger tangent the pair reaches over the next step
+    /// ([`PairContext::closing`]).
     pub stiffness: f64,
 }
 
@@ -307,7 +313,12 @@ impl InterBodyLaw {
                     * penalty_modulus(c.modulus_i, c.modulus_j)
                     * c.dx.powi(c.dim as i32 - 1)
                     / c.distance;
-                penalty(k, c.distance - c.r, c.onset)
+                let d = c.distance - c.r;
+                let mut pf = penalty(k, d, c.onset);
+                if d > 0.0 && d < c.onset && c.closing > 0.0 {
+                    pf.stiffness = k * ((d + c.closing) / c.onset).min(1.0);
+                }
+                pf
             }
         }
     }
@@ -447,6 +458,7 @@ mod tests {
             dx: 1e-6,
             dim: 3,
             onset: 0.0,
+            closing: 0.0,
         };
         let r = 0.9e-6;
         let d = 1e-12;
@@ -472,7 +484,32 @@ mod tests {
             dx: 1e-6,
             dim: 3,
             onset: 0.0,
+            closing: 0.0,
         }
+    }
+
+    #[test]
+    fn a_closing_pair_inside_the_onset_gets_the_stiffness_it_reaches_in_the_next_step() {
+        let law = InterBodyLaw::Penalty { stiffness: 1.0 };
+        let (dc, s) = (1e-6, 1e-7);
+        let k = 1.9e11 * 1e-12 / dc;
+        let at = |d: f64, closing: f64| {
+            let mut c = ctx(dc - d);
+            c.onset = s;
+            c.closing = closing;
+            law.pair_force(&c)
+        };
+        // at rest, or opening: the tangent k δ/δ_s
+        let rest = at(0.2 * s, 0.0);
+        assert!((rest.stiffness - 0.2 * k).abs() < 1e-12 * k);
+        // closing by 0.3 δ_s over a step: the tangent at 0.5 δ_s; past the onset: k
+        assert!((at(0.2 * s, 0.3 * s).stiffness - 0.5 * k).abs() < 1e-12 * k);
+        assert_eq!(at(0.2 * s, 2.0 * s).stiffness, k);
+        // the force and energy are those of the potential whatever the closing speed
+        assert_eq!(at(0.2 * s, 0.3 * s).force, rest.force);
+        assert_eq!(at(0.2 * s, 0.3 * s).energy, rest.energy);
+        // not touching: nothing (the approach limit bounds that step)
+        assert_eq!(at(-0.1 * s, 0.3 * s).stiffness, 0.0);
     }
 
     #[test]

@@ -55,6 +55,7 @@ impl Simulation {
         k_contact.resize(n, 0.0);
         dt_approach.resize(n, f64::INFINITY);
         let onset = cc.onset * cc.distance;
+        let dt_last = self.dt;
         let zone = cc.law.cohesion().copied();
         if zone.is_some() {
             // other-body partners within d_c, for the area share of newly activated pairs
@@ -102,6 +103,12 @@ impl Simulation {
                 let r = xij.norm();
                 let sj = if ghosts { src[j] as usize } else { j };
                 let idj = id[sj];
+                // closing speed of the pair
+                let w = if r > 0.0 {
+                    -(v[i] - v[j]).dot(&xij) / r
+                } else {
+                    0.0
+                };
                 let ctx = PairContext {
                     r,
                     xij,
@@ -116,10 +123,10 @@ impl Simulation {
                     dx,
                     dim,
                     onset,
+                    closing: w.max(0.0) * dt_last,
                 };
                 if onset > 0.0 && r >= cc.distance && r > 0.0 {
-                    // closing speed of a pair not yet touching
-                    let w = -ctx.vij.dot(&xij) / r;
+                    // a pair not yet touching
                     if w > 0.0 {
                         tapp = tapp.min((r - cc.distance + 0.5 * onset) / w);
                     }
