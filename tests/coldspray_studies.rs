@@ -7,7 +7,7 @@
 //! - the empirical critical velocities against the numbers the formulas give for Cu
 //!   (docs/references.md#benchmark-reference-values): Schmidt et
 //!   al. 2006 about 490-506 m/s for σ_TS 220-250 MPa, Assadi et al. 2003 about 640 m/s;
-//! - `splat stress` (2 × 2 grid) and `splat convergence` (2 spacings) write their JSON with the
+//! - `splat stress` (2 × 2 grid) and `splat convergence` (3 spacings, so that the Richardson extrapolation applies) write their JSON with the
 //!   keys of the interface documented in cases/README.md ("Studies over many runs").
 
 use serde_json::Value;
@@ -317,7 +317,7 @@ fn stress_grid_and_convergence_write_the_plan_keys() {
         "convergence",
         c.to_str().unwrap(),
         "--spacing",
-        "1.5 um,1 um",
+        "2 um,1.5 um,1 um",
         "--cfl",
         "0.3",
         "--set",
@@ -329,11 +329,18 @@ fn stress_grid_and_convergence_write_the_plan_keys() {
     let doc = json(&out.join("conv").join("convergence.json"));
     has_keys(
         &doc,
-        &["scene", "runs", "reference", "pareto", "recommended"],
+        &[
+            "scene",
+            "runs",
+            "extrapolation",
+            "reference",
+            "pareto",
+            "recommended",
+        ],
         "convergence.json",
     );
     let runs = doc["runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 2);
+    assert_eq!(runs.len(), 3);
     for r in runs {
         has_keys(
             r,
@@ -361,28 +368,47 @@ fn stress_grid_and_convergence_write_the_plan_keys() {
     assert_eq!(doc["reference"]["spacing_m"].as_f64(), Some(1e-6));
     assert_eq!(doc["reference"]["cfl"].as_f64(), Some(0.3));
     let rf = doc["reference"]["index"].as_u64().unwrap() as usize;
-    assert_eq!(
-        runs[rf]["rel_errors"]["particle.max_plastic_strain"].as_f64(),
-        Some(0.0)
-    );
-    // The coarse run's error is its distance from the reference, computed from the two summaries.
-    let other = 1 - rf;
-    let q = |i: usize| {
-        runs[i]["quantities"]["particle.max_plastic_strain"]
-            .as_f64()
+    let q = |i: usize, name: &str| runs[i]["quantities"][name].as_f64().unwrap();
+    // Every error is the distance from the quantity's reference value: the Richardson
+    // extrapolation where the quantity converges, else the finest run's value.
+    let mut converging = 0;
+    for (name, x) in doc["extrapolation"].as_object().unwrap() {
+        let v0 = x["reference_value"].as_f64().unwrap();
+        match x["judged_against"].as_str().unwrap() {
+            "richardson" => {
+                converging += 1;
+                let ex = &x["extrapolation"];
+                assert_eq!(ex["extrapolated"].as_f64(), Some(v0), "{x}");
+                let p = ex["order"].as_f64();
+                assert!(
+                    p.is_none_or(|p| (0.5..=4.0).contains(&p)),
+                    "{name}: order {p:?}"
+                );
+            }
+            "finest_run" => assert_eq!(v0, q(rf, name), "{name}"),
+            other => panic!("{name}: judged against {other}"),
+        }
+        for (i, r) in runs.iter().enumerate() {
+            let e = r["rel_errors"][name].as_f64().unwrap();
+            assert!(
+                (e - (q(i, name) - v0).abs() / v0.abs()).abs() < 1e-12,
+                "{name} {i}"
+            );
+        }
+    }
+    // a setting is recommended only for converging quantities
+    if converging == 0 {
+        assert!(doc["recommended"].is_null(), "{doc}");
+    }
+    if let Some(i) = doc["recommended"].as_u64() {
+        assert!(doc["pareto"]
+            .as_array()
             .unwrap()
-    };
-    let e = runs[other]["rel_errors"]["particle.max_plastic_strain"]
-        .as_f64()
-        .unwrap();
-    assert!((e - (q(other) - q(rf)).abs() / q(rf)).abs() < 1e-12);
+            .iter()
+            .any(|x| x.as_u64() == Some(i)));
+        assert!(runs[i as usize]["max_rel_error"].as_f64().unwrap() <= 0.05);
+    }
     assert!(runs[0]["particles"].as_u64() < runs[1]["particles"].as_u64());
-    // The reference has zero error: it is on the Pareto front.
-    assert!(doc["pareto"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .any(|x| x.as_u64() == Some(rf as u64)));
     assert!(out.join("conv").join("convergence.png").exists());
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -1,21 +1,29 @@
 //! `splat convergence SCENE.toml --spacing "2 um,1.5 um,1 um" --cfl 0.2,0.3`: a resolution study.
-//! Runs the grid of particle spacings × CFL numbers, takes the finest spacing with the smallest
-//! CFL as the reference, and gives each run's relative error |q − q_ref|/|q_ref| of the chosen
-//! quantities: by default, per body moving at t = 0, the maximum plastic strain and the
-//! flattening ratio, and per body at rest the crater depth; for a scene without a body at rest
-//! (a Taylor bar on a mirror wall) the final length and radius of the moving body and its maximum
-//! plastic strain. `--quantity BODY.KEY` (repeatable) picks any number of the body's summary
-//! instead (`final_length_m` = `splat_height_m`, `final_radius_m` = `max_radius_m`).
+//! Runs the grid of particle spacings × CFL numbers and judges each run against a converged
+//! answer: per quantity, the three finest spacings at the smallest CFL give the observed order
+//! of convergence, the Richardson-extrapolated value and Roache's grid convergence index
+//! ([`super::richardson`]). A quantity in the asymptotic range is judged against its
+//! extrapolated value; one that is not (oscillating, diverging, an order outside 0.5-4, fewer than
+//! three spacings) is judged against the finest, smallest-CFL run and is left out of the
+//! recommendation. The quantities: by default, per body moving at t = 0, the maximum plastic
+//! strain and the flattening ratio, and per body at rest the crater depth; for a scene without a
+//! body at rest (a Taylor bar on a mirror wall) the final length and radius of the moving body and
+//! its maximum plastic strain. `--quantity BODY.KEY` (repeatable) picks any number of the body's
+//! summary instead (`final_length_m` = `splat_height_m`, `final_radius_m` = `max_radius_m`).
 //!
-//! The error of a run is the largest of its quantities' relative errors; the Pareto front of wall
-//! time against that error is marked, and the recommended setting is the cheapest run on the
-//! front (other than the reference) whose error is within `--tolerance` (default 5 %), or the
-//! reference when none is. Writes `convergence.json` (`{scene, runs:[{spacing_m, cfl, particles,
-//! steps, wall_s, completed, error, quantities:{name:value}, rel_errors:{name:value}}],
-//! reference:{spacing_m, cfl}, pareto:[run indices], recommended: index}`), `convergence.csv`
-//! and `convergence.png` (run time against error).
+//! The error of a run is the largest relative error of its converging quantities (of all of them,
+//! against the finest run, when none converges); the Pareto
+//! front of wall time against that error is marked, and the recommended setting is the cheapest
+//! run on the front whose error is within `--tolerance` (default 5 %); there is none when no
+//! quantity converges or no run is within the tolerance. Writes `convergence.json` (`{scene,
+//! runs:[{spacing_m, cfl, particles, steps, wall_s, completed, max_rel_error, quantities:{name:
+//! value}, rel_errors:{name: value}}], extrapolation:{name:{behaviour, order, extrapolated,
+//! gci_fine, judged_against, reference_value}}, reference:{spacing_m, cfl}, pareto:[run indices],
+//! recommended: index or null}`), `convergence.csv` and `convergence.png` (run time against
+//! error).
 
 use super::plot::{self, Mark, Panel, Series};
+use super::richardson::{three_grid, Extrapolation};
 use super::variants::{self, parse_axis, RunnerArgs};
 use super::{csv_num, Study};
 use crate::cmd::values;
@@ -39,7 +47,7 @@ pub struct Args {
     /// A quantity BODY.KEY from the body's summary (repeatable; default: see the module doc).
     #[arg(long = "quantity", value_name = "BODY.KEY")]
     pub quantity: Vec<String>,
-    /// Largest error (max over quantities) of a recommendable setting.
+    /// Largest error (max over the converging quantities) of a recommendable setting.
     #[arg(long, default_value_t = 0.05)]
     pub tolerance: f64,
     /// Extra KEY=VALUE override applied to every run (repeatable).
@@ -192,26 +200,59 @@ pub fn main(a: Args) -> Result<()> {
             recs[reference].label
         );
     }
+    // per quantity: the three finest spacings at the reference's (smallest) CFL
+    let ref_cfl = grid[reference].0[1];
+    let mut at_cfl: Vec<(f64, usize)> = grid
+        .iter()
+        .enumerate()
+        .filter(|(_, g)| g.0[1] == ref_cfl)
+        .map(|(i, g)| (dxs[g.0[0]], i))
+        .collect();
+    at_cfl.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut extrapolation = BTreeMap::new();
+    for (k, q) in quantities.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = at_cfl
+            .iter()
+            .filter_map(|&(h, i)| Some((h, values(i)[k]?)))
+            .collect();
+        let x = (pts.len() >= 3).then(|| {
+            three_grid(
+                [pts[0].0, pts[1].0, pts[2].0],
+                [pts[0].1, pts[1].1, pts[2].1],
+            )
+        });
+        extrapolation.insert(qname(q), QuantityReference::new(x, refv[k]));
+    }
+    // with no quantity converging, a run's error is over all of them, against the finest run
+    let any_converging = extrapolation.values().any(QuantityReference::converging);
+    let counts = |q: &QuantityReference| !any_converging || q.converging();
     let mut runs = Vec::new();
     let mut errs = Vec::new();
     for (i, ((ix, _), r)) in grid.iter().zip(&recs).enumerate() {
         let v = values(i);
         let mut qm = BTreeMap::new();
         let mut em = BTreeMap::new();
-        let mut worst: Option<f64> = Some(0.0);
-        for ((q, x), x0) in quantities.iter().zip(&v).zip(&refv) {
-            qm.insert(qname(q), *x);
-            let e = match (x, x0) {
-                (Some(x), Some(x0)) if *x0 != 0.0 => Some((x - x0).abs() / x0.abs()),
+        let mut worst: Option<f64> = None;
+        for (q, x) in quantities.iter().zip(&v) {
+            let name = qname(q);
+            qm.insert(name.clone(), *x);
+            let qr = &extrapolation[&name];
+            let e = match (x, qr.reference_value) {
+                (Some(x), Some(x0)) if x0 != 0.0 => Some((x - x0).abs() / x0.abs()),
                 _ => None,
             };
-            em.insert(qname(q), e);
-            worst = match (worst, e) {
-                (Some(w), Some(e)) => Some(w.max(e)),
-                _ => None,
-            };
+            em.insert(name, e);
+            if let (true, Some(e)) = (counts(qr), e) {
+                worst = Some(worst.map_or(e, |w| w.max(e)));
+            }
         }
-        if quantities.is_empty() {
+        // a converging quantity without a value leaves the run without an error
+        if quantities.is_empty()
+            || quantities
+                .iter()
+                .zip(&v)
+                .any(|(q, x)| x.is_none() && counts(&extrapolation[&qname(q)]))
+        {
             worst = None;
         }
         errs.push(worst);
@@ -241,13 +282,13 @@ pub fn main(a: Args) -> Result<()> {
     let recommended = front
         .iter()
         .copied()
-        .find(|&i| i != reference && errs[i].is_some_and(|e| e <= a.tolerance))
-        .unwrap_or(reference);
+        .find(|&i| any_converging && errs[i].is_some_and(|e| e <= a.tolerance));
     let doc = ConvergenceDoc {
         scene: label.clone(),
         quantities: quantities.iter().map(qname).collect(),
         tolerance: a.tolerance,
         runs,
+        extrapolation,
         reference: Reference {
             spacing_m: dxs[grid[reference].0[0]],
             cfl: cfls[grid[reference].0[1]],
@@ -262,7 +303,85 @@ pub fn main(a: Args) -> Result<()> {
     study.write_csv("convergence.csv", &header, &rows)?;
     study.figure("convergence.png", |p| plot(p, &study.name, &doc));
     print!("{}", text_table(&doc));
+    print!("{}", extrapolation_table(&doc));
+    if doc.recommended.is_none() {
+        println!(
+            "no setting recommended: {}",
+            if doc
+                .extrapolation
+                .values()
+                .any(QuantityReference::converging)
+            {
+                "no run on the Pareto front is within the tolerance"
+            } else {
+                "no quantity is in the asymptotic range (a finer grid, or more spacings, is needed)"
+            }
+        );
+    }
     Ok(())
+}
+
+/// What a quantity's errors are measured against.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct QuantityReference {
+    /// The three-grid result (None with fewer than three spacings that have the value).
+    pub extrapolation: Option<Extrapolation>,
+    /// `"richardson"` (the extrapolated value) or `"finest_run"` (not converging).
+    pub judged_against: String,
+    /// The value the relative errors are taken against.
+    pub reference_value: Option<f64>,
+}
+
+impl QuantityReference {
+    fn new(x: Option<Extrapolation>, finest: Option<f64>) -> Self {
+        match x.and_then(|x| x.extrapolated.map(|v| (x, v))) {
+            Some((x, v)) => QuantityReference {
+                extrapolation: Some(x),
+                judged_against: "richardson".into(),
+                reference_value: Some(v),
+            },
+            None => QuantityReference {
+                extrapolation: x,
+                judged_against: "finest_run".into(),
+                reference_value: finest,
+            },
+        }
+    }
+
+    /// Whether the quantity converges (asymptotic range, or unchanged): it counts for the
+    /// recommendation.
+    pub fn converging(&self) -> bool {
+        self.judged_against == "richardson"
+    }
+}
+
+/// Markdown table of the extrapolation per quantity (also printed).
+pub fn extrapolation_table(doc: &ConvergenceDoc) -> String {
+    let mut s = String::from(
+        "| quantity | behaviour | observed order | extrapolated | GCI (finest) | errors against |\n| --- | --- | --- | --- | --- | --- |\n",
+    );
+    for q in &doc.quantities {
+        let Some(r) = doc.extrapolation.get(q) else {
+            continue;
+        };
+        let x = r.extrapolation;
+        s.push_str(&format!(
+            "| {q} | {} | {} | {} | {} | {} |\n",
+            x.map_or("fewer than 3 spacings", |x| x.behaviour.describe()),
+            x.and_then(|x| x.order)
+                .map_or("-".into(), |p| format!("{p:.2}")),
+            x.and_then(|x| x.extrapolated)
+                .map_or("-".into(), |v| format!("{v:.5e}")),
+            x.and_then(|x| x.gci_fine)
+                .map_or("-".into(), |g| format!("{:.2} %", 100.0 * g)),
+            if r.converging() {
+                "extrapolated value"
+            } else {
+                "finest run (not converging)"
+            }
+        ));
+    }
+    s
 }
 
 /// One run of the study as `convergence.json` gives it.
@@ -282,10 +401,12 @@ pub struct ConvergenceRun {
     /// those over the energy tolerance (`energy_tolerance_exceeded`), which this names.
     pub status: RunStatus,
     pub error: Option<String>,
-    /// Each quantity `BODY.KEY` and its relative error against the reference.
+    /// Each quantity `BODY.KEY` and its relative error against its reference value
+    /// ([`QuantityReference`]).
     pub quantities: BTreeMap<String, Option<f64>>,
     pub rel_errors: BTreeMap<String, Option<f64>>,
-    /// The largest of the relative errors (None when one is missing).
+    /// The largest relative error of the converging quantities (None when one is missing or
+    /// none converges).
     pub max_rel_error: Option<f64>,
     pub label: String,
     pub dir: PathBuf,
@@ -307,10 +428,13 @@ pub struct ConvergenceDoc {
     pub quantities: Vec<String>,
     pub tolerance: f64,
     pub runs: Vec<ConvergenceRun>,
+    /// Per quantity, what its errors are measured against.
+    pub extrapolation: BTreeMap<String, QuantityReference>,
     pub reference: Reference,
     /// Indices of the runs on the Pareto front, by cost.
     pub pareto: Vec<usize>,
-    pub recommended: usize,
+    /// The recommended run (None: no quantity converges, or no run is within the tolerance).
+    pub recommended: Option<usize>,
 }
 
 /// `null` where a count is missing (as the JSON document writes it).
@@ -351,7 +475,7 @@ fn csv(doc: &ConvergenceDoc) -> (Vec<String>, Vec<Vec<String>>) {
         }
         row.push(csv_num(r.max_rel_error));
         row.push(doc.pareto.contains(&i).to_string());
-        row.push((i == doc.recommended).to_string());
+        row.push((Some(i) == doc.recommended).to_string());
         row.push(r.error.clone().unwrap_or_default());
         rows.push(row);
     }
@@ -406,7 +530,7 @@ pub fn text_table(doc: &ConvergenceDoc) -> String {
         if doc.pareto.contains(&i) {
             note.push("Pareto");
         }
-        if i == doc.recommended {
+        if Some(i) == doc.recommended {
             note.push("RECOMMENDED");
         }
         if !r.completed {
@@ -449,16 +573,17 @@ fn plot(path: &std::path::Path, name: &str, doc: &ConvergenceDoc) -> Result<()> 
             .collect(),
         line: true,
     });
-    let i = doc.recommended;
-    series.push(Series {
-        name: "recommended".into(),
-        points: vec![(
-            num(runs[i].wall_s),
-            num(runs[i].max_rel_error),
-            Mark::Square,
-        )],
-        line: false,
-    });
+    if let Some(i) = doc.recommended {
+        series.push(Series {
+            name: "recommended".into(),
+            points: vec![(
+                num(runs[i].wall_s),
+                num(runs[i].max_rel_error),
+                Mark::Square,
+            )],
+            line: false,
+        });
+    }
     // The same against the machine-independent cost, particles x steps.
     let cost_series: Vec<Series> = cfls
         .iter()
@@ -474,9 +599,9 @@ fn plot(path: &std::path::Path, name: &str, doc: &ConvergenceDoc) -> Result<()> 
         .collect();
     let mut panels = vec![
         Panel {
-            title: "run time against error (max over quantities)".into(),
+            title: "run time against error (max over converging quantities)".into(),
             xlabel: "wall time (s)".into(),
-            ylabel: "relative error vs finest".into(),
+            ylabel: "relative error vs converged".into(),
             log_x: true,
             log_y: true,
             series,
@@ -484,7 +609,7 @@ fn plot(path: &std::path::Path, name: &str, doc: &ConvergenceDoc) -> Result<()> 
         Panel {
             title: "cost (particles x steps) against error".into(),
             xlabel: "particle-steps".into(),
-            ylabel: "relative error vs finest".into(),
+            ylabel: "relative error vs converged".into(),
             log_x: true,
             log_y: true,
             series: cost_series,

@@ -5,6 +5,7 @@
 pub mod convergence;
 pub mod critical_velocity;
 pub mod plot;
+pub mod richardson;
 pub mod stress;
 pub mod sweep;
 pub mod variants;

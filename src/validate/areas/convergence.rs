@@ -1,7 +1,9 @@
 //! Run time against error: `splat convergence` on the default cold-spray impact
 //! (`cases/default.toml`) and on the Wilkins-Guinan Taylor bar (`cases/taylor_bar.toml`), a grid
-//! of particle spacing × CFL number; each run's error against the finest run, plotted against
-//! wall time with the Pareto front marked and the recommended setting named.
+//! of particle spacing × CFL number; each run's error against the converged answer (the
+//! Richardson extrapolation of the three finest spacings, per quantity in the asymptotic range;
+//! the finest run for the others), plotted against wall time with the Pareto front marked and the
+//! recommended setting named, and per quantity its observed order and grid convergence index.
 
 use super::read_json;
 use crate::validate::plot::{self, Series};
@@ -32,8 +34,8 @@ pub fn run(ctx: &Ctx) -> Result<Section> {
             Study {
                 name: "Wilkins-Guinan Taylor bar",
                 scene: "cases/taylor_bar.toml",
-                spacing: "0.8 mm,0.64 mm",
-                cfl: "0.3,0.4",
+                spacing: "0.8 mm,0.72 mm,0.64 mm",
+                cfl: "0.4",
                 fig: "convergence_taylor.png",
             },
         ]
@@ -55,7 +57,7 @@ pub fn run(ctx: &Ctx) -> Result<Section> {
             },
         ]
     };
-    s.intro = "`splat convergence SCENE --spacing ... --cfl ...`: every run's quantities (max plastic strain, flattening ratio, crater depth; for the Taylor bar final length, radius and max plastic strain) against the finest spacing at the smallest CFL; a run's error is the largest of its quantities' relative errors. Pareto front: no other run is both faster and more accurate. Recommended: the cheapest run on the front within the command's tolerance (5 %) of the reference.".into();
+    s.intro = "`splat convergence SCENE --spacing ... --cfl ...`: every run's quantities (max plastic strain, flattening ratio, crater depth; for the Taylor bar final length, radius and max plastic strain) against the converged answer: per quantity, the three finest spacings at the smallest CFL give the observed order of convergence, the Richardson-extrapolated value and Roache's grid convergence index (Celik et al. 2008 procedure). A quantity that converges monotonically with an order in 0.5-4 is judged against its extrapolated value; the others are judged against the finest, smallest-CFL run and left out of a run's error and of the recommendation. A run's error is the largest relative error of its converging quantities (of all quantities, against the finest run, when none converges). Pareto front: no other run is both faster and more accurate. Recommended: the cheapest run on the front within the command's tolerance (5 %); none when no quantity converges.".into();
     let mut data = serde_json::Map::new();
     for st in &studies {
         let res = (|| -> Result<Value> {
@@ -169,16 +171,63 @@ pub fn run(ctx: &Ctx) -> Result<Section> {
             row.push(mark.join(", "));
             t.rows.push(row);
             if let (Some(w), Some(e)) = (r["wall_s"].as_f64(), err_of(r)) {
-                if !is_ref {
-                    all.push((w, e.max(1e-6)));
-                    if pareto.contains(&i) {
-                        front.push((w, e.max(1e-6)));
-                    }
+                all.push((w, e.max(1e-6)));
+                if pareto.contains(&i) {
+                    front.push((w, e.max(1e-6)));
                 }
             }
         }
         front.sort_by(|a, b| a.0.total_cmp(&b.0));
         s.tables.push(t);
+        let mut xt = FreeTable {
+            caption: format!(
+                "**{}**: per quantity, the three finest spacings at the smallest CFL:",
+                st.name
+            ),
+            header: [
+                "quantity",
+                "behaviour",
+                "observed order",
+                "extrapolated",
+                "GCI (finest)",
+                "errors against",
+            ]
+            .map(String::from)
+            .to_vec(),
+            rows: vec![],
+        };
+        let mut converging = 0;
+        for q in &qnames {
+            let r = &v["extrapolation"][q];
+            let x = &r["extrapolation"];
+            let conv = r["judged_against"].as_str() == Some("richardson");
+            converging += conv as usize;
+            xt.rows.push(vec![
+                q.clone(),
+                x["behaviour"]
+                    .as_str()
+                    .map(|b| b.replace('_', " "))
+                    .unwrap_or("fewer than 3 spacings".into()),
+                x["order"]
+                    .as_f64()
+                    .map(|p| format!("{p:.2}"))
+                    .unwrap_or("—".into()),
+                x["extrapolated"].as_f64().map(num).unwrap_or("—".into()),
+                x["gci_fine"].as_f64().map(pct).unwrap_or("—".into()),
+                if conv {
+                    "extrapolated value".into()
+                } else {
+                    "finest run (not converging)".into()
+                },
+            ]);
+        }
+        s.tables.push(xt);
+        s.notes.push(format!(
+            "{}: {converging} of {} quantities in the asymptotic range over {}.",
+            st.name,
+            qnames.len(),
+            st.spacing
+        ));
         if let Some(i) = rec {
             let r = &runs[i];
             let e = err_of(r).unwrap_or(f64::NAN);
@@ -188,11 +237,9 @@ pub fn run(ctx: &Ctx) -> Result<Section> {
                 num(r["cfl"].as_f64().unwrap_or(f64::NAN))
             );
             let is_ref = Some(i as u64) == v["reference"]["index"].as_u64();
-            let mut row = Row::at_most(&format!("{}: recommended setting ({name}), largest relative error against the finest run", st.name), "", 0.05, "the finest, smallest-CFL run of the grid", e, "discretisation error of the spacing × CFL study, at most the `splat convergence --tolerance` default (5 %)");
+            let mut row = Row::at_most(&format!("{}: recommended setting ({name}), largest relative error of the converging quantities against their extrapolated values", st.name), "", 0.05, "Richardson extrapolation of the three finest spacings (Roache 1994; Celik et al. 2008)", e, "discretisation error of the spacing × CFL study, at most the `splat convergence --tolerance` default (5 %)");
             if is_ref {
-                row = row.note(
-                    "no cheaper run of the grid is within 5 %: the reference itself is recommended",
-                );
+                row = row.note("the finest, smallest-CFL run itself is the cheapest within 5 %");
             }
             s.rows.push(row);
             s.notes.push(format!("{}: recommended setting **{name}**, {:.1} s wall against {:.1} s for the reference.", st.name, r["wall_s"].as_f64().unwrap_or(f64::NAN), runs.iter().map(|r| r["wall_s"].as_f64().unwrap_or(0.0)).fold(0.0, f64::max)));
@@ -200,8 +247,12 @@ pub fn run(ctx: &Ctx) -> Result<Section> {
             s.rows.push(Row::check(
                 &format!("{}: recommended setting", st.name),
                 "one named",
-                "splat convergence",
-                "none",
+                "splat convergence: a run within 5 % of the extrapolated values of the converging quantities",
+                if converging == 0 {
+                    "none: no quantity is in the asymptotic range"
+                } else {
+                    "none: no run on the Pareto front is within 5 %"
+                },
                 false,
                 "discretisation error of the spacing × CFL study within 5 %",
             ));
@@ -225,7 +276,7 @@ pub fn run(ctx: &Ctx) -> Result<Section> {
             &fig,
             &format!("{}: error against run time", st.name),
             "wall time (s)",
-            "largest relative error vs finest run",
+            "largest relative error vs converged",
             &series,
             true,
             true,
@@ -233,7 +284,7 @@ pub fn run(ctx: &Ctx) -> Result<Section> {
             Ok(()) => s.figures.push((
                 format!("report/{}", st.fig),
                 format!(
-                    "{}: error against the finest run vs wall time, Pareto front joined",
+                    "{}: error against the converged answer vs wall time, Pareto front joined",
                     st.name
                 ),
             )),
