@@ -103,16 +103,13 @@ impl Simulation {
                 let r = xij.norm();
                 let sj = if ghosts { src[j] as usize } else { j };
                 let idj = id[sj];
+                let vij = v[i] - v[j];
                 // closing speed of the pair
-                let w = if r > 0.0 {
-                    -(v[i] - v[j]).dot(&xij) / r
-                } else {
-                    0.0
-                };
+                let w = if r > 0.0 { -vij.dot(&xij) / r } else { 0.0 };
                 let ctx = PairContext {
                     r,
                     xij,
-                    vij: v[i] - v[j],
+                    vij,
                     mi: m[i],
                     mj: m[j],
                     modulus_i: mats[mat[i] as usize].p_wave,

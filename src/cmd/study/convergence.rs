@@ -193,7 +193,8 @@ pub fn main(a: Args) -> Result<()> {
             })
             .collect()
     };
-    let refv = values(reference);
+    let vals: Vec<Vec<Option<f64>>> = (0..recs.len()).map(values).collect();
+    let refv = &vals[reference];
     if !recs[reference].reached_end() {
         eprintln!(
             "splat convergence: the reference run ({}) did not complete: no errors computed",
@@ -213,7 +214,7 @@ pub fn main(a: Args) -> Result<()> {
     for (k, q) in quantities.iter().enumerate() {
         let pts: Vec<(f64, f64)> = at_cfl
             .iter()
-            .filter_map(|&(h, i)| Some((h, values(i)[k]?)))
+            .filter_map(|&(h, i)| Some((h, vals[i][k]?)))
             .collect();
         let x = (pts.len() >= 3).then(|| {
             three_grid(
@@ -229,11 +230,11 @@ pub fn main(a: Args) -> Result<()> {
     let mut runs = Vec::new();
     let mut errs = Vec::new();
     for (i, ((ix, _), r)) in grid.iter().zip(&recs).enumerate() {
-        let v = values(i);
+        let v = &vals[i];
         let mut qm = BTreeMap::new();
         let mut em = BTreeMap::new();
         let mut worst: Option<f64> = None;
-        for (q, x) in quantities.iter().zip(&v) {
+        for (q, x) in quantities.iter().zip(v) {
             let name = qname(q);
             qm.insert(name.clone(), *x);
             let qr = &extrapolation[&name];
@@ -250,7 +251,7 @@ pub fn main(a: Args) -> Result<()> {
         if quantities.is_empty()
             || quantities
                 .iter()
-                .zip(&v)
+                .zip(v)
                 .any(|(q, x)| x.is_none() && counts(&extrapolation[&qname(q)]))
         {
             worst = None;
@@ -307,11 +308,7 @@ pub fn main(a: Args) -> Result<()> {
     if doc.recommended.is_none() {
         println!(
             "no setting recommended: {}",
-            if doc
-                .extrapolation
-                .values()
-                .any(QuantityReference::converging)
-            {
+            if any_converging {
                 "no run on the Pareto front is within the tolerance"
             } else {
                 "no quantity is in the asymptotic range (a finer grid, or more spacings, is needed)"
@@ -321,13 +318,23 @@ pub fn main(a: Args) -> Result<()> {
     Ok(())
 }
 
+/// The value a quantity's errors are taken against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JudgedAgainst {
+    /// The Richardson-extrapolated value (the quantity converges).
+    Richardson,
+    /// The finest, smallest-CFL run (the quantity does not converge).
+    FinestRun,
+}
+
 /// What a quantity's errors are measured against.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct QuantityReference {
     /// The three-grid result (None with fewer than three spacings that have the value).
     pub extrapolation: Option<Extrapolation>,
-    /// `"richardson"` (the extrapolated value) or `"finest_run"` (not converging).
-    pub judged_against: String,
+    /// What the relative errors are taken against.
+    pub judged_against: JudgedAgainst,
     /// The value the relative errors are taken against.
     pub reference_value: Option<f64>,
 }
@@ -337,12 +344,12 @@ impl QuantityReference {
         match x.and_then(|x| x.extrapolated.map(|v| (x, v))) {
             Some((x, v)) => QuantityReference {
                 extrapolation: Some(x),
-                judged_against: "richardson".into(),
+                judged_against: JudgedAgainst::Richardson,
                 reference_value: Some(v),
             },
             None => QuantityReference {
                 extrapolation: x,
-                judged_against: "finest_run".into(),
+                judged_against: JudgedAgainst::FinestRun,
                 reference_value: finest,
             },
         }
@@ -351,7 +358,7 @@ impl QuantityReference {
     /// Whether the quantity converges (asymptotic range, or unchanged): it counts for the
     /// recommendation.
     pub fn converging(&self) -> bool {
-        self.judged_against == "richardson"
+        self.judged_against == JudgedAgainst::Richardson
     }
 }
 
