@@ -16,12 +16,14 @@
 //! 4. **mirror** (with symmetry planes): image particles within 2h of each plane.
 //! 5. **neighbours**: cell list over real and image particles.
 //! 6. **rates** (pass 1, fused with the neighbour scan; same body only): neighbour list with
-//!    W'(r)/r; ρ̇ = Σ m_j v_ij·∇W; L = −Σ (m_j/ρ_j) v_ij ⊗ ∇W (optionally ·B⁻¹, Bonet & Lok
+//!    W'(r)/r; ρ̇ = Σ m_j v_ij·∇W; L = −Σ (m_j/ρ_j) v_ij ⊗ ∇W, ∇W at the mid-step separation
+//!    x_ij − ½Δt v_ij (optionally ·B⁻¹, Bonet & Lok
 //!    1999; with the conservative correction ∇W → C_i∇W, C_i = B_i^-T, and weights m_j/ρ_i);
 //!    XSPH; other-body pairs within the contact reach go to the contact list.
 //! 7. **material**: ρ ← ρ + Δt ρ̇; S ← S + Δt (2G ė' + ΩS − SΩ) (Jaumann); J2 radial return to
 //!    σ_y(ε_p, ε̇, T); ε_p, plastic work w_p;
-//!    e ← e + Δt (P̄/ρ̄² ρ̇ + S̄:ε̇/ρ̄) (bars: mean of old and new); P = EOS(ρ, e);
+//!    e ← e + Δt (P̄/ρ̄² ρ̇ + S̄:ε̇/ρ̄) (bars: mean of old and new, the new P iterated with the
+//!    new e); P = EOS(ρ, e);
 //!    T = T_s(ρ) + (e − e_s(ρ) − S:S/(4Gρ) − (1 − β) w_p)/c_p (`physics::thermal_state`).
 //! 8. **stress_prep**: σ/ρ², sound speed, artificial stress R (and σ/ρ² C with the conservative
 //!    kernel correction); the viscosity coefficient α_i (Morris & Monaghan 1997 switch, from
@@ -29,7 +31,8 @@
 //! 9. **forces** (pass 2, same body): a = Σ m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij I + f_ij^n(R_i+R_j))·∇W
 //!    (σ_i/ρ_i² C_i + σ_j/ρ_j² C_j with the conservative correction);
 //!    e += Δt ½ Σ m_j Π_ij v_ij·∇W (viscous heat, also into q_visc) minus the work of the
-//!    artificial stress; P and T from the new e; max_j |μ_ij| for the next time step.
+//!    artificial stress, with v the predicted end-of-step velocity v + ½Δt a^n and the rate the
+//!    mean of this pass's and the last; P and T from the new e; max_j |μ_ij| for the next step.
 //! 10. **contact** (two or more bodies): pair-potential repulsion between bodies, contact energy;
 //!     with a cohesive law, the cohesive traction of activated pairs (on contact, or once a
 //!     particle is past adiabatic shear instability) and their history (`physics::contact`).

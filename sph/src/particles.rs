@@ -77,6 +77,11 @@ pub struct Particles {
     /// infinite without such pairs).
     #[serde(default)]
     pub dt_approach: Vec<f64>,
+    /// Heating rates (W/kg) of the last force pass: of the artificial viscosity and artificial
+    /// stress together, and of the viscosity alone. The heat of a step is booked with the
+    /// trapezoidal rule over the rates at its two ends (needed to resume).
+    #[serde(default)]
+    pub de_visc: Vec<[f64; 2]>,
 }
 
 impl Particles {
@@ -129,6 +134,7 @@ impl Particles {
         self.a.push(Vector3::zeros());
         self.drho.push(0.0);
         self.de.push(0.0);
+        self.de_visc.push([0.0; 2]);
         self.l.push(Matrix3::zeros());
         self.xsph_dv.push(Vector3::zeros());
         self.visc_alpha.push(0.0);
@@ -160,6 +166,7 @@ impl Particles {
             ("a", self.a.len()),
             ("drho", self.drho.len()),
             ("de", self.de.len()),
+            ("de_visc", self.de_visc.len()),
             ("l", self.l.len()),
             ("xsph_dv", self.xsph_dv.len()),
             ("visc_alpha", self.visc_alpha.len()),
@@ -201,6 +208,7 @@ impl Particles {
         ap(&mut self.a, perm);
         ap(&mut self.drho, perm);
         ap(&mut self.de, perm);
+        ap(&mut self.de_visc, perm);
         ap(&mut self.l, perm);
         ap(&mut self.xsph_dv, perm);
         ap(&mut self.visc_alpha, perm);

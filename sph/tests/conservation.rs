@@ -202,3 +202,67 @@ fn energy_partition_sums_to_the_total_energy_and_heat_is_plastic_plus_viscous() 
         dissipated
     );
 }
+
+/// Largest |E(t) − E0|/E0 of one Cu body whose two halves meet head-on at ±200 m/s (no contact:
+/// a single body, so only the bulk SPH terms act; plastic flow, a shock and its release) over
+/// 0.4 µs at the CFL number `cfl`, with the Monaghan viscosity α = β = `alpha`.
+fn bulk_impact_energy_error(cfl: f64, alpha: f64) -> f64 {
+    let cu = sph::material::library::builtin("ofhc-cu").expect("built-in OFHC Cu");
+    let mut p = Particles::new();
+    let l = 8.0 * DX;
+    for (z0, vz) in [(0.0, 200.0), (l, -200.0)] {
+        fill_box(
+            &mut p,
+            Vector3::new(0.0, 0.0, z0),
+            Vector3::new(l, l, z0 + l),
+            DX,
+            cu.rho0,
+            Vector3::new(0.0, 0.0, vz),
+            0,
+            0,
+            false,
+        );
+    }
+    let mut cfg = SolverConfig::new(Dim::Three, DX);
+    cfg.cfl = cfl;
+    cfg.viscosity = sph::ViscosityConfig::constant(alpha, alpha, 0.1);
+    let mut sim = Simulation::new(p, vec![cu], vec!["block".into()], cfg).unwrap();
+    let e0 = sim.energies().total;
+    let mut worst: f64 = 0.0;
+    while sim.time() < 0.4e-6 {
+        sim.step().unwrap();
+        worst = worst.max(((sim.energies().total - e0) / e0).abs());
+    }
+    worst
+}
+
+/// The time discretisation conserves energy at second order in the step (`docs/sph.md`, "Time
+/// integration"): the rates of a step are taken at the pairs' mid-step separation, the pressure
+/// work with the end-of-step pressure the force pass uses, and the viscous heat from the
+/// predicted end-of-step velocity by the trapezoidal rule. Measured (largest error at CFL
+/// 0.4 / 0.2 / 0.1):
+/// - without viscosity 0.40 / 0.10 / 0.026 % (order 2.0); with the predictor pressure
+///   P(ρ(t+Δt), e(t)) in the pressure work instead, 0.25 / 0.15 / 0.085 % (order 0.7-0.9);
+/// - with α = β = 1: 0.25 / 0.083 / 0.033 % (order 1.6, 1.35); with the viscous heat booked at
+///   the half-step velocity over Δt instead, 0.94 / 0.50 / 0.25 % (order 0.9), and with the
+///   predictor pressure as well, 1.02 / 0.54 / 0.28 %.
+#[test]
+fn energy_error_of_a_plastic_impact_falls_at_second_order_in_the_time_step() {
+    let order = |a: f64, b: f64| (a / b).log2();
+    for (alpha, min_order, max_error) in [(0.0, 1.8, 0.005), (1.0, 1.2, 0.004)] {
+        let e: Vec<f64> = [0.4, 0.2, 0.1]
+            .iter()
+            .map(|&c| bulk_impact_energy_error(c, alpha))
+            .collect();
+        let (p1, p2) = (order(e[0], e[1]), order(e[1], e[2]));
+        println!(
+            "alpha = beta = {alpha}: energy error {:.3e} / {:.3e} / {:.3e} at CFL 0.4 / 0.2 / 0.1; observed orders {p1:.2}, {p2:.2}",
+            e[0], e[1], e[2]
+        );
+        assert!(e[0] < max_error, "energy error {} at CFL 0.4", e[0]);
+        assert!(
+            p1 > min_order && p2 > min_order,
+            "alpha {alpha}: observed orders {p1:.2}, {p2:.2} (at least {min_order} expected)"
+        );
+    }
+}

@@ -194,6 +194,8 @@ impl Checkpoint {
             put_f64(&g, "a", &vec3_flat(&p.a), 3)?;
             put_f64(&g, "drho", &p.drho, 1)?;
             put_f64(&g, "de", &p.de, 1)?;
+            let dv: Vec<f64> = p.de_visc.iter().flatten().copied().collect();
+            put_f64(&g, "de_visc", &dv, 2)?;
             put_f64(&g, "l", &mat3_flat(&p.l), 9)?;
             put_f64(&g, "xsph_dv", &vec3_flat(&p.xsph_dv), 3)?;
             put_f64(&g, "visc_alpha", &p.visc_alpha, 1)?;
@@ -314,6 +316,13 @@ impl Checkpoint {
             a: get_vec3(&g, "a", n)?,
             drho: get_n(&g, "drho", n)?,
             de: get_n(&g, "de", n)?,
+            // absent in checkpoints of versions that booked the viscous heat at the step's end
+            de_visc: if g.link_exists("de_visc") {
+                let f = get_n::<f64>(&g, "de_visc", 2 * n)?;
+                f.chunks(2).map(|c| [c[0], c[1]]).collect()
+            } else {
+                vec![[0.0; 2]; n]
+            },
             l: get_mat3(&g, "l", n)?,
             xsph_dv: get_vec3(&g, "xsph_dv", n)?,
             visc_alpha: get_n(&g, "visc_alpha", n)?,

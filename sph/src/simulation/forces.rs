@@ -94,6 +94,23 @@ impl Simulation {
                 st.sc[g] = flip(&st.sc[src]);
             }
         }
+        // the velocity the viscous force and its heat see: the end of the step predicted with the
+        // last acceleration, so that the heat booked matches the kinetic energy the two half kicks
+        // of the force remove (at the half-step velocity the mismatch is first order in Δt)
+        let half = 0.5 * dt;
+        let gv = &gh.v;
+        let src = |k: usize| if k < n { k } else { gh.src[k] as usize };
+        st.v_pred.resize(ntot, Vector3::zeros());
+        st.v_pred.par_iter_mut().enumerate().for_each(|(k, vp)| {
+            let i = src(k);
+            *vp = if p.fixed[i] {
+                Vector3::zeros()
+            } else if k < n {
+                gv[k] + half * p.a[i]
+            } else {
+                gv[k] + half * p.a[i].component_mul(&gh.flip[k])
+            };
+        });
         self.viscosity_prep(dt);
     }
 
@@ -146,7 +163,8 @@ impl Simulation {
     }
 
     /// Pass 2: dv/dt = Σ m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij I + f_ij^n (R_i + R_j))·∇W and the viscous
-    /// heating ½ Σ m_j Π_ij v_ij·∇W, added to e over `dt` (P and T are then updated from the
+    /// heating ½ Σ m_j Π_ij v_ij·∇W, with v the predicted end-of-step velocity, added to e over
+    /// `dt` (s) as the mean of this rate and the last pass's (P and T are then updated from the
     /// state) and, its viscous part, to `q_visc`; max_j |μ_ij| is kept for the time step. With
     /// the conservative kernel correction the stress term is (σ_i/ρ_i² C_i + σ_j/ρ_j² C_j)·∇W.
     pub(super) fn forces<K: KernelShape>(&mut self, dt: f64) {
@@ -161,6 +179,7 @@ impl Simulation {
             p: pres,
             material,
             q_visc,
+            de_visc,
             visc_mu_max,
             temp,
             s: dev_stress,
@@ -172,7 +191,7 @@ impl Simulation {
         let (mats, beta, model) = (&self.mats, self.cfg.taylor_quinney, self.cfg.temperature);
         let Visible { x, m, rho, .. } = self.ghosts.visible(px, pm, prho, pbody, material);
         let st = &self.stress;
-        let v = &self.ghosts.v;
+        let v = &st.v_pred;
         let kernel = self.kernel;
         let h = self.cfg.h;
         let visc = self.cfg.viscosity;
@@ -192,10 +211,11 @@ impl Simulation {
             .zip(e.par_iter_mut())
             .zip(pres.par_iter_mut())
             .zip(q_visc.par_iter_mut())
+            .zip(de_visc.par_iter_mut())
             .zip(visc_mu_max.par_iter_mut())
             .zip(temp.par_iter_mut())
             .enumerate()
-            .for_each(|(i, ((((((ai, dei), ei), pi_out), qi), mui), ti))| {
+            .for_each(|(i, (((((((ai, dei), ei), pi_out), qi), dvi), mui), ti))| {
                 let xi = x[i];
                 let vi = v[i];
                 let sri = st.sr2[i];
@@ -262,12 +282,15 @@ impl Simulation {
                 }
                 *ai = acc;
                 *mui = mu_max;
+                // trapezoidal rule over the step: the heating rates at its start and its end
+                let [prev, prev_q] = std::mem::replace(dvi, [dvisc, dq]);
+                let (heat, heat_q) = (0.5 * (prev + dvisc), 0.5 * (prev_q + dq));
                 if dt > 0.0 {
-                    *qi += dt * dq;
+                    *qi += dt * heat_q;
                 }
-                if dvisc != 0.0 && dt > 0.0 {
-                    *dei += dvisc;
-                    *ei += dt * dvisc;
+                if heat != 0.0 && dt > 0.0 {
+                    *dei += heat;
+                    *ei += dt * heat;
                     let k = material[i] as usize;
                     let eos = &materials[k].eos;
                     *pi_out = eos.pressure(rho[i], *ei);

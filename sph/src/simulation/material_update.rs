@@ -17,7 +17,8 @@ impl Simulation {
     /// Integrate ρ, S and e over Δt with the rates of pass 1 (half-step velocities at the new
     /// positions): ρ ← ρ + Δt ρ̇; S ← S + Δt (2G ė' + ΩS − SΩ); radial return, plastic work and
     /// heating; e ← e + Δt (P̄/ρ̄² ρ̇ + S̄:ε̇/ρ̄) with P̄, S̄, ρ̄ the averages of the old and new
-    /// values (time-centred, so the internal work matches the kinetic energy lost); P = EOS(ρ, e);
+    /// values (time-centred, so the internal work matches the kinetic energy lost; the new P
+    /// depends on the new e and is iterated to it); P = EOS(ρ, e);
     /// T from the new state (`physics::thermal_state`).
     pub(super) fn material_update(&mut self, dt: f64) {
         let (beta, model) = (self.cfg.taylor_quinney, self.cfg.temperature);
@@ -87,14 +88,23 @@ impl Simulation {
                         }
                     }
                 }
-                let p_star = mat.eos.pressure(*rho, *e);
                 let rho_mid = 0.5 * (rho0 + *rho);
                 let s_mid = 0.5 * (s0 + *s);
-                let rate_e = 0.5 * (p0 + p_star) / (rho_mid * rho_mid) * drho[i]
-                    + s_mid.component_mul(&d).sum() / rho_mid;
+                let dev_work = s_mid.component_mul(&d).sum() / rho_mid;
+                let pdv = drho[i] / (rho_mid * rho_mid);
+                // P̄ = ½(P(t) + P(ρ(t+Δt), e(t+Δt))) with e(t+Δt) itself depending on P̄: the
+                // predictor P(ρ(t+Δt), e(t)) plus two corrections (each divides the mismatch by
+                // about Δt Γ ρ̇/ρ), so the pressure work matches the pressure the force pass uses
+                let e_old = *e;
+                let mut p_new = mat.eos.pressure(*rho, e_old);
+                let mut rate_e = 0.0;
+                for _ in 0..3 {
+                    rate_e = 0.5 * (p0 + p_new) * pdv + dev_work;
+                    p_new = mat.eos.pressure(*rho, e_old + dt * rate_e);
+                }
                 *de = rate_e;
-                *e += dt * rate_e;
-                *p = mat.eos.pressure(*rho, *e);
+                *e = e_old + dt * rate_e;
+                *p = p_new;
                 *t = updated_temperature(model, *t, heat, mc.cp, || {
                     StoredEnergy::of(&mat.eos, *rho, s, *wp, mc.g, beta)
                         .temperature(*e, t0[i], mc.cp)

@@ -185,6 +185,9 @@ struct StressTerms {
     visc_f: Vec<f64>,
     /// Artificial-viscosity coefficient α_i (copy of `Particles::visc_alpha`, images included).
     visc_alpha: Vec<f64>,
+    /// End-of-step velocity predicted for the velocity-dependent terms of the force pass,
+    /// v^(n+½) + Δt/2 a^n (m/s; images included).
+    v_pred: Vec<Vector3<f64>>,
 }
 
 /// Scratch of the **contact** stage.
@@ -598,8 +601,8 @@ impl Simulation {
             Stage::Mirror => self.mirror(),
             Stage::Neighbours => self.neighbours(),
             Stage::Rates => match self.cfg.kernel {
-                KernelKind::CubicSpline => self.rates::<CubicSpline>(),
-                KernelKind::WendlandC2 => self.rates::<WendlandC2>(),
+                KernelKind::CubicSpline => self.rates::<CubicSpline>(dt_now),
+                KernelKind::WendlandC2 => self.rates::<WendlandC2>(dt_now),
             },
             Stage::Material => self.material_update(dt_now),
             Stage::StressPrep => self.stress_prep(dt_now),

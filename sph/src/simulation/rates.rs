@@ -16,10 +16,14 @@ impl Simulation {
     /// Pass 1, fused with the neighbour scan: per real particle, in a fixed order, the
     /// same-body neighbours (r < 2h) are stored with W'(r)/r for pass 2, other-body pairs closer
     /// than d_c go to the contact list, and dρ/dt = Σ m_j v_ij·∇W, L = −Σ V_j v_ij ⊗ ∇W (· B⁻¹)
-    /// and the XSPH velocity are summed. With the conservative correction the weights are m_j/ρ_i
+    /// and the XSPH velocity are summed. The rates of the step over `dt` (s) take ∇W at the
+    /// pair's mid-step separation x_ij − Δt/2 v_ij (v the half-step velocity), so that the
+    /// internal work of the step matches the kinetic energy the two half kicks take to second
+    /// order (at the end-of-step separation the mismatch is first order in Δt; docs/sph.md). With the conservative correction the weights are m_j/ρ_i
     /// and L = −(1/ρ_i) Σ m_j v_ij ⊗ C_i∇W, dρ/dt = −ρ_i tr L = Σ m_j v_ij·C_i∇W, with
     /// C_i = B_i^-T (identity where B is not safely invertible) kept for pass 2.
-    pub(super) fn rates<K: KernelShape>(&mut self) {
+    pub(super) fn rates<K: KernelShape>(&mut self, dt: f64) {
+        let half = 0.5 * dt;
         let kernel = self.kernel;
         let supp = kernel.support();
         let r2max = supp * supp;
@@ -96,9 +100,16 @@ impl Simulation {
                     let r = d2.sqrt();
                     let gf = kernel.grad_factor_of::<K>(r);
                     nb.push((j as u32, gf));
-                    let xij = xi - x[j];
-                    let g = xij * gf;
                     let vij = vi - v[j];
+                    // the pair at mid-step, x^(n+1/2) = x^(n+1) − Δt/2 v^(n+1/2): the rates
+                    // are centred in position as well as in velocity
+                    let (xij, g) = if half > 0.0 {
+                        let xm = xi - x[j] - half * vij;
+                        (xm, xm * kernel.grad_factor_of::<K>(xm.norm()))
+                    } else {
+                        let xij = xi - x[j];
+                        (xij, xij * gf)
+                    };
                     dr += m[j] * vij.dot(&g);
                     let vj = if cons { m[j] } else { vol[j] };
                     lm -= (vj * vij) * g.transpose();

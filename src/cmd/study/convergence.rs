@@ -17,8 +17,8 @@
 //! run on the front whose error is within `--tolerance` (default 5 %); there is none when no
 //! quantity converges or no run is within the tolerance. Writes `convergence.json` (`{scene,
 //! runs:[{spacing_m, cfl, particles, steps, wall_s, completed, max_rel_error, quantities:{name:
-//! value}, rel_errors:{name: value}}], extrapolation:{name:{behaviour, order, extrapolated,
-//! gci_fine, judged_against, reference_value}}, reference:{spacing_m, cfl}, pareto:[run indices],
+//! value}, rel_errors:{name: value}}], extrapolation:{name:{extrapolation:{behaviour, order,
+//! extrapolated, gci_fine, spread} or null, judged_against, reference_value}}, reference:{spacing_m, cfl}, pareto:[run indices],
 //! recommended: index or null}`), `convergence.csv` and `convergence.png` (run time against
 //! error).
 
@@ -148,6 +148,15 @@ pub fn main(a: Args) -> Result<()> {
             parse_quantity(&p.text, Kind::Length).map_err(|e| anyhow!("--spacing {}: {e}", p.text))
         })
         .collect::<Result<_>>()?;
+    for (i, d) in dxs.iter().enumerate() {
+        if dxs[..i].iter().any(|e| (e - d).abs() <= 1e-9 * d.abs()) {
+            bail!(
+                "--spacing {}: spacing {} is given twice; expected distinct spacings",
+                a.spacing,
+                axes[0].points[i].text
+            );
+        }
+    }
     let cfls: Vec<f64> = axes[1].points.iter().map(|p| p.value).collect();
     if cfls.iter().any(|c| !c.is_finite()) {
         bail!("--cfl: expected numbers");
@@ -216,12 +225,14 @@ pub fn main(a: Args) -> Result<()> {
             .iter()
             .filter_map(|&(h, i)| Some((h, vals[i][k]?)))
             .collect();
-        let x = (pts.len() >= 3).then(|| {
-            three_grid(
-                [pts[0].0, pts[1].0, pts[2].0],
-                [pts[0].1, pts[1].1, pts[2].1],
-            )
-        });
+        let x = (pts.len() >= 3)
+            .then(|| {
+                three_grid(
+                    [pts[0].0, pts[1].0, pts[2].0],
+                    [pts[0].1, pts[1].1, pts[2].1],
+                )
+            })
+            .flatten();
         extrapolation.insert(qname(q), QuantityReference::new(x, refv[k]));
     }
     // with no quantity converging, a run's error is over all of them, against the finest run
@@ -365,7 +376,7 @@ impl QuantityReference {
 /// Markdown table of the extrapolation per quantity (also printed).
 pub fn extrapolation_table(doc: &ConvergenceDoc) -> String {
     let mut s = String::from(
-        "| quantity | behaviour | observed order | extrapolated | GCI (finest) | errors against |\n| --- | --- | --- | --- | --- | --- |\n",
+        "| quantity | behaviour | observed order | extrapolated | GCI (finest) | spread of 3 | errors against |\n| --- | --- | --- | --- | --- | --- | --- |\n",
     );
     for q in &doc.quantities {
         let Some(r) = doc.extrapolation.get(q) else {
@@ -373,13 +384,15 @@ pub fn extrapolation_table(doc: &ConvergenceDoc) -> String {
         };
         let x = r.extrapolation;
         s.push_str(&format!(
-            "| {q} | {} | {} | {} | {} | {} |\n",
+            "| {q} | {} | {} | {} | {} | {} | {} |\n",
             x.map_or("fewer than 3 spacings", |x| x.behaviour.describe()),
             x.and_then(|x| x.order)
                 .map_or("-".into(), |p| format!("{p:.2}")),
             x.and_then(|x| x.extrapolated)
                 .map_or("-".into(), |v| format!("{v:.5e}")),
             x.and_then(|x| x.gci_fine)
+                .map_or("-".into(), |g| format!("{:.2} %", 100.0 * g)),
+            x.and_then(|x| x.spread)
                 .map_or("-".into(), |g| format!("{:.2} %", 100.0 * g)),
             if r.converging() {
                 "extrapolated value"

@@ -14,8 +14,11 @@
 //!
 //! (p by fixed-point iteration, exact in one step for r21 = r32). The quantity is taken to be in
 //! the asymptotic range when it converges monotonically (0 < ε21/ε32 < 1: the differences shrink
-//! with the spacing) with an observed order between [`MIN_ORDER`] and [`MAX_ORDER`]; otherwise no
-//! extrapolated value is given and the study says why.
+//! with the spacing) with an observed order between [`MIN_ORDER`] and [`MAX_ORDER`], and the
+//! extrapolation is a small correction of the finest value: GCI_fine at most [`MAX_GCI`] and the
+//! extrapolated value on the same side of zero as the three values. Otherwise no extrapolated
+//! value is given and the study says why. Every result carries the relative spread of the three
+//! values, (max − min)/|f1|, the only uncertainty an oscillating quantity has.
 
 use serde::{Deserialize, Serialize};
 
@@ -24,6 +27,11 @@ pub const MIN_ORDER: f64 = 0.5;
 /// Largest observed order accepted (twice the formal second order of the SPH interpolant: a larger
 /// one means the differences shrink by accident, not by convergence).
 pub const MAX_ORDER: f64 = 4.0;
+/// Largest fine-grid convergence index accepted: beyond it the extrapolation moves the finest
+/// value by more than a fifth (GCI = 1.25 × the relative correction), the finest spacing is not
+/// close enough to the limit for the power law to be trusted, and the extrapolated value is no
+/// reference (a monotone triplet with a low order and large steps can extrapolate anywhere).
+pub const MAX_GCI: f64 = 0.25;
 
 /// How a quantity behaves over the three finest spacings.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -33,6 +41,9 @@ pub enum Behaviour {
     Asymptotic,
     /// Monotone, but with an order outside that range.
     OrderOutOfRange,
+    /// Monotone with an order in range, but the extrapolation is a large correction (GCI above
+    /// [MAX_GCI], or a change of sign): the finest spacing is too far from the limit.
+    FarFromLimit,
     /// The differences change sign.
     Oscillatory,
     /// The differences grow as the spacing shrinks.
@@ -48,6 +59,7 @@ impl Behaviour {
         match self {
             Behaviour::Asymptotic => "in the asymptotic range",
             Behaviour::OrderOutOfRange => "monotone, order outside 0.5-4",
+            Behaviour::FarFromLimit => "monotone, GCI above 25 %",
             Behaviour::Oscillatory => "oscillatory",
             Behaviour::Divergent => "diverging",
             Behaviour::Converged => "unchanged between the two finest",
@@ -66,37 +78,55 @@ pub struct Extrapolation {
     pub extrapolated: Option<f64>,
     /// Grid convergence index of the finest spacing, relative (1.25 safety factor).
     pub gci_fine: Option<f64>,
+    /// Relative spread of the three values, (max − min)/|finest| (None when the finest is 0).
+    #[serde(default)]
+    pub spread: Option<f64>,
 }
 
-/// The three-grid procedure on (spacing, value) pairs `h` and `f`, finest first.
-pub fn three_grid(h: [f64; 3], f: [f64; 3]) -> Extrapolation {
+/// The three-grid procedure on (spacing, value) pairs `h` and `f`, finest first. None unless the
+/// spacings strictly increase (equal spacings are no refinement) and all six numbers are finite.
+pub fn three_grid(h: [f64; 3], f: [f64; 3]) -> Option<Extrapolation> {
+    if !(h.iter().chain(&f).all(|x| x.is_finite()) && h[0] > 0.0 && h[0] < h[1] && h[1] < h[2]) {
+        return None;
+    }
     let (r21, r32) = (h[1] / h[0], h[2] / h[1]);
     let (e21, e32) = (f[1] - f[0], f[2] - f[1]);
+    let (lo, hi) = f
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), &x| {
+            (l.min(x), u.max(x))
+        });
+    let spread = (f[0] != 0.0).then(|| (hi - lo) / f[0].abs());
     let none = |b| Extrapolation {
         behaviour: b,
         order: None,
         extrapolated: None,
         gci_fine: None,
+        spread,
     };
-    let scale = f.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let scale = lo.abs().max(hi.abs());
     if e21.abs() <= 1e-12 * scale {
-        return Extrapolation {
+        return Some(Extrapolation {
             behaviour: Behaviour::Converged,
             order: None,
             extrapolated: Some(f[0]),
             gci_fine: Some(0.0),
-        };
+            spread,
+        });
     }
     let ratio = e32 / e21;
-    if !(r21 > 1.0 && r32 > 1.0 && ratio.is_finite()) {
-        return none(Behaviour::Divergent);
-    }
-    if ratio < 0.0 {
-        return none(Behaviour::Oscillatory);
-    }
-    if ratio <= 1.0 {
-        return none(Behaviour::Divergent);
-    }
+    Some(if ratio < 0.0 {
+        none(Behaviour::Oscillatory)
+    } else if ratio <= 1.0 {
+        none(Behaviour::Divergent)
+    } else {
+        monotone(r21, r32, ratio, f, spread)
+    })
+}
+
+/// The observed order and extrapolation of a monotonically converging triplet (ε32/ε21 > 1).
+fn monotone(r21: f64, r32: f64, ratio: f64, f: [f64; 3], spread: Option<f64>) -> Extrapolation {
+    let e21 = f[1] - f[0];
     // fixed-point iteration of Celik et al. 2008 (s = 1 here)
     let mut p = ratio.ln() / r21.ln();
     for _ in 0..100 {
@@ -113,19 +143,20 @@ pub fn three_grid(h: [f64; 3], f: [f64; 3]) -> Extrapolation {
     }
     let rp = r21.powf(p);
     let gci = (f[0] != 0.0).then(|| 1.25 * (e21 / f[0]).abs() / (rp - 1.0));
-    if !(MIN_ORDER..=MAX_ORDER).contains(&p) {
-        return Extrapolation {
-            behaviour: Behaviour::OrderOutOfRange,
-            order: Some(p),
-            extrapolated: None,
-            gci_fine: gci,
-        };
-    }
+    let ext = (rp * f[0] - f[1]) / (rp - 1.0);
+    let behaviour = if !(MIN_ORDER..=MAX_ORDER).contains(&p) {
+        Behaviour::OrderOutOfRange
+    } else if !gci.is_some_and(|g| g <= MAX_GCI) || ext * f[0] <= 0.0 {
+        Behaviour::FarFromLimit
+    } else {
+        Behaviour::Asymptotic
+    };
     Extrapolation {
-        behaviour: Behaviour::Asymptotic,
+        behaviour,
         order: Some(p),
-        extrapolated: Some((rp * f[0] - f[1]) / (rp - 1.0)),
+        extrapolated: (behaviour == Behaviour::Asymptotic).then_some(ext),
         gci_fine: gci,
+        spread,
     }
 }
 
@@ -141,7 +172,7 @@ mod tests {
     fn recovers_order_and_limit_of_a_power_law_with_unequal_ratios() {
         for p in [1.0, 1.5, 2.0] {
             let h = [1.0, 1.25, 1.75];
-            let x = three_grid(h, series(p, h));
+            let x = three_grid(h, series(p, h)).unwrap();
             assert_eq!(x.behaviour, Behaviour::Asymptotic);
             assert!((x.order.unwrap() - p).abs() < 1e-9, "{x:?}");
             assert!((x.extrapolated.unwrap() - 2.0).abs() < 1e-9, "{x:?}");
@@ -154,21 +185,39 @@ mod tests {
     #[test]
     fn says_when_a_quantity_is_not_converging() {
         let h = [1.0, 1.5, 2.0];
-        assert_eq!(
-            three_grid(h, [1.0, 1.2, 1.1]).behaviour,
-            Behaviour::Oscillatory
-        );
+        let g = |f| three_grid(h, f).unwrap();
+        let o = g([1.0, 1.2, 1.1]);
+        assert_eq!(o.behaviour, Behaviour::Oscillatory);
+        assert!((o.spread.unwrap() - 0.2).abs() < 1e-12, "{o:?}");
         // differences growing as the spacing shrinks
-        assert_eq!(
-            three_grid(h, [1.0, 1.5, 1.6]).behaviour,
-            Behaviour::Divergent
-        );
+        assert_eq!(g([1.0, 1.5, 1.6]).behaviour, Behaviour::Divergent);
         // a huge apparent order: out of range, no extrapolated value
-        let x = three_grid(h, [1.0, 1.001, 1.5]);
+        let x = g([1.0, 1.001, 1.5]);
         assert_eq!(x.behaviour, Behaviour::OrderOutOfRange);
         assert!(x.extrapolated.is_none());
-        let c = three_grid(h, [3.0, 3.0, 3.2]);
+        let c = g([3.0, 3.0, 3.2]);
         assert_eq!(c.behaviour, Behaviour::Converged);
         assert_eq!(c.extrapolated, Some(3.0));
+    }
+
+    #[test]
+    fn a_large_correction_is_no_reference() {
+        // a monotone triplet with a low order and big steps (an SPH crater depth of 6.1, 7.9,
+        // 10.2 um at 1.25, 1.5, 2 um): the power law would put the limit near 0.7 um
+        let x = three_grid([1.25, 1.5, 2.0], [6.14, 7.89, 10.18]).unwrap();
+        assert!((MIN_ORDER..=MAX_ORDER).contains(&x.order.unwrap()), "{x:?}");
+        assert!(x.gci_fine.unwrap() > MAX_GCI, "{x:?}");
+        assert_eq!(x.behaviour, Behaviour::FarFromLimit);
+        assert!(x.extrapolated.is_none());
+        // the same steps a hundred times smaller are a small correction
+        let y = three_grid([1.25, 1.5, 2.0], [6.14, 6.1575, 6.1804]).unwrap();
+        assert_eq!(y.behaviour, Behaviour::Asymptotic, "{y:?}");
+    }
+
+    #[test]
+    fn refuses_spacings_that_do_not_refine() {
+        assert!(three_grid([1.0, 1.0, 2.0], [1.0, 1.1, 1.3]).is_none());
+        assert!(three_grid([2.0, 1.5, 1.0], [1.0, 1.1, 1.3]).is_none());
+        assert!(three_grid([1.0, 1.5, 2.0], [1.0, f64::NAN, 1.3]).is_none());
     }
 }

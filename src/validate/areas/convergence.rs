@@ -190,6 +190,7 @@ pub fn run(ctx: &Ctx) -> Result<Section> {
                 "observed order",
                 "extrapolated",
                 "GCI (finest)",
+                "spread of 3",
                 "errors against",
             ]
             .map(String::from)
@@ -214,6 +215,7 @@ pub fn run(ctx: &Ctx) -> Result<Section> {
                     .unwrap_or("—".into()),
                 x["extrapolated"].as_f64().map(num).unwrap_or("—".into()),
                 x["gci_fine"].as_f64().map(pct).unwrap_or("—".into()),
+                x["spread"].as_f64().map(pct).unwrap_or("—".into()),
                 if conv {
                     "extrapolated value".into()
                 } else {
