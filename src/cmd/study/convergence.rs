@@ -3,8 +3,8 @@
 //! answer: per quantity, the three finest spacings at the smallest CFL give the observed order
 //! of convergence, the Richardson-extrapolated value and Roache's grid convergence index
 //! ([`super::richardson`]). A quantity in the asymptotic range is judged against its
-//! extrapolated value; one that is not (oscillating, diverging, an order outside 0.5-4, fewer than
-//! three spacings) is judged against the finest, smallest-CFL run and is left out of the
+//! extrapolated value; one that is not (oscillating, diverging, an order outside 0.5-4, a GCI
+//! above 25 %, fewer than three spacings) is judged against the finest, smallest-CFL run and is left out of the
 //! recommendation. The quantities: by default, per body moving at t = 0, the maximum plastic
 //! strain and the flattening ratio, and per body at rest the crater depth; for a scene without a
 //! body at rest (a Taylor bar on a mirror wall) the final length and radius of the moving body and
@@ -14,8 +14,9 @@
 //! The error of a run is the largest relative error of its converging quantities (of all of them,
 //! against the finest run, when none converges); the Pareto
 //! front of wall time against that error is marked, and the recommended setting is the cheapest
-//! run on the front whose error is within `--tolerance` (default 5 %); there is none when no
-//! quantity converges or no run is within the tolerance. Writes `convergence.json` (`{scene,
+//! run on the front, at one of the three finest spacings (where the asymptotic range was
+//! established), whose error is within `--tolerance` (default 5 %); there is none when no
+//! quantity converges or no such run is within the tolerance. Writes `convergence.json` (`{scene,
 //! runs:[{spacing_m, cfl, particles, steps, wall_s, completed, max_rel_error, quantities:{name:
 //! value}, rel_errors:{name: value}}], extrapolation:{name:{extrapolation:{behaviour, order,
 //! extrapolated, gci_fine, spread} or null, judged_against, reference_value}}, reference:{spacing_m, cfl}, pareto:[run indices],
@@ -291,10 +292,14 @@ pub fn main(a: Args) -> Result<()> {
         .filter_map(|i| Some((i, recs[i].wall_s?, errs[i]?)))
         .collect();
     let front = pareto(&pts);
-    let recommended = front
-        .iter()
-        .copied()
-        .find(|&i| any_converging && errs[i].is_some_and(|e| e <= a.tolerance));
+    // the asymptotic range is established over the three finest spacings only: a coarser run
+    // that lands near the extrapolated value does so by chance and is not recommended
+    let finest_three = at_cfl.get(2).map_or(f64::INFINITY, |x| x.0);
+    let recommended = front.iter().copied().find(|&i| {
+        any_converging
+            && dxs[grid[i].0[0]] <= finest_three * (1.0 + 1e-9)
+            && errs[i].is_some_and(|e| e <= a.tolerance)
+    });
     let doc = ConvergenceDoc {
         scene: label.clone(),
         quantities: quantities.iter().map(qname).collect(),
@@ -320,7 +325,7 @@ pub fn main(a: Args) -> Result<()> {
         println!(
             "no setting recommended: {}",
             if any_converging {
-                "no run on the Pareto front is within the tolerance"
+                "no run on the Pareto front at the three finest spacings is within the tolerance"
             } else {
                 "no quantity is in the asymptotic range (a finer grid, or more spacings, is needed)"
             }
