@@ -45,10 +45,11 @@ fn wilkins_guinan_taylor_bar_lands_in_the_fe_range() {
 /// balance of the bar closes to the time-integration error (the velocity-gradient-only
 /// correction, the earlier form, leaves 13.6 % at these settings).
 ///
-/// The shape is printed, not asserted: with these settings (tuned for the plain gradient) the
-/// conservative form gives 21.98 mm / 7.45 mm at R0/10, outside the FE range 21.4-21.7 /
-/// 6.9-7.2 mm (the plain gradient and the velocity-gradient-only correction: 21.56 / 7.14 and
-/// 21.58 / 7.17 mm), which is why the correction stays off by default (`docs/sph.md`).
+/// The shape is printed, not asserted: with these settings the conservative form gives
+/// 21.97 mm / 7.56 mm at R0/10, outside the FE range 21.4-21.7 / 6.9-7.2 mm, and refining to
+/// R0/14 does not bring it in (the series and its dependence on the viscosity and the
+/// artificial stress: `docs/sph.md`, "Kernel correction"), which is why the correction stays off
+/// by default.
 #[test]
 fn taylor_bar_with_the_conservative_kernel_correction_keeps_its_energy() {
     let dx = R0 / RESOLUTION;

@@ -241,11 +241,12 @@ fn bulk_impact_energy_error(cfl: f64, alpha: f64) -> f64 {
 /// work with the end-of-step pressure the force pass uses, and the viscous heat from the
 /// predicted end-of-step velocity by the trapezoidal rule. Measured (largest error at CFL
 /// 0.4 / 0.2 / 0.1):
-/// - without viscosity 0.40 / 0.10 / 0.026 % (order 2.0); with the predictor pressure
-///   P(ρ(t+Δt), e(t)) in the pressure work instead, 0.25 / 0.15 / 0.085 % (order 0.7-0.9);
-/// - with α = β = 1: 0.25 / 0.083 / 0.033 % (order 1.6, 1.35); with the viscous heat booked at
-///   the half-step velocity over Δt instead, 0.94 / 0.50 / 0.25 % (order 0.9), and with the
-///   predictor pressure as well, 1.02 / 0.54 / 0.28 %.
+/// - without viscosity 0.40 / 0.10 / 0.026 % (order 2.0);
+/// - with α = β = 1: 0.25 / 0.083 / 0.033 % (order 1.6, 1.35).
+///
+/// With any of the three terms at first order (the predictor pressure P(ρ(t+Δt), e(t)) in the
+/// pressure work, or the viscous heat booked at the half-step velocity) the observed order falls
+/// to about 1, below the bounds asserted here.
 #[test]
 fn energy_error_of_a_plastic_impact_falls_at_second_order_in_the_time_step() {
     let order = |a: f64, b: f64| (a / b).log2();

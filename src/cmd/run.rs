@@ -671,9 +671,11 @@ fn make_summary(
         // a body held by an open cohesive bond is not separated from what it is bonded to
         let separated = !sim.bonded_to_others(k as u32) && gap.is_none_or(|g| g > 0.0);
         let verdict = moving.then(|| Verdict::judge(separated, v, v0));
-        let top0 = run.rs.initial_top[k];
-        let top = axial_top(sim, k);
-        let crater = (!moving && top0.is_finite() && top.is_finite()).then_some(top0 - top);
+        let crater = if moving {
+            None
+        } else {
+            run.impact.crater_depth(sim.particles(), k)
+        };
         let hgt = height(b, vert);
         let ik = run.impact.bodies.iter().position(|x| x.index == k);
         let jetting = ik.and_then(|i| run.impact.metrics(sim.particles(), i));

@@ -24,9 +24,14 @@
 //!   mean strain from its own first loading ([`COHORT_ONSET`]).
 //!
 //! Every other body (the substrate and the other particles) counts as what the particle touches.
+//!
+//! The crater depth of each body at rest is measured under the first impacting body's axis, from
+//! the tracked patch of its top layer within max([`CRATER_RADIUS`]·D/2, 3Δp) of that axis,
+//! fitted on the axis ([`sph::analysis::crater`]).
 
 use super::timeseries::{self, Column, TimeSeries};
 use nalgebra::Vector3;
+use sph::analysis::crater::{self, PatchInput, SurfacePatch};
 use sph::analysis::jetting::{jetting_metrics, JettingInput, JettingMetrics};
 use sph::analysis::strain_jump::{detect_strain_jump, JumpParams, StrainJump};
 use sph::{Dim, Particles, SolverConfig};
@@ -42,6 +47,9 @@ pub const BAND_FRACTION: f64 = 0.25;
 pub const STRAIN_THRESHOLD: f64 = 1.0;
 /// Radius of the edge cohort's ring over the particle radius D/2 (sin 30°).
 pub const COHORT_RADIUS: f64 = 0.5;
+/// Radius of the crater's surface patch over the first impacting body's radius D/2 (at least 3Δp):
+/// the middle of the crater, well inside the contact radius once the particle has landed.
+pub const CRATER_RADIUS: f64 = 0.5;
 /// Mean plastic strain of the edge cohort from which its history is searched for a jump (its own
 /// first loading starts there).
 pub const COHORT_ONSET: f64 = 0.01;
@@ -152,6 +160,9 @@ pub struct ImpactDiagnostics {
     tops: Vec<f64>,
     /// Bodies at rest at t = 0 (the substrate of the jetting metrics), by body index.
     rest: Vec<bool>,
+    /// Per body index: the crater's surface patch of a body at rest under the first impacting
+    /// body's axis (None for a moving body, or without an impacting body).
+    craters: Vec<Option<SurfacePatch>>,
     contact_distance: f64,
 }
 
@@ -229,13 +240,32 @@ impl ImpactDiagnostics {
                 }
             })
             .collect();
+        let craters = (0..nb)
+            .map(|k| {
+                let first = bodies.first()?;
+                if !rest[k] {
+                    return None;
+                }
+                let radius = (CRATER_RADIUS * 0.5 * first.diameter).max(3.0 * cfg.dx);
+                crater::surface_patch(&patch_input(initial, k, first), radius, cfg.dx)
+            })
+            .collect();
         let dc = cfg.contact.as_ref().map_or(cfg.dx, |c| c.distance);
         ImpactDiagnostics {
             bodies,
             tops,
             rest,
+            craters,
             contact_distance: CONTACT_FACTOR * dc,
         }
+    }
+
+    /// Crater depth (m) of body `k` now (positive for a depression; see the module doc); None
+    /// for a moving body, without an impacting body, or when its patch is empty.
+    pub fn crater_depth(&self, p: &Particles, k: usize) -> Option<f64> {
+        let patch = self.craters.get(k)?.as_ref()?;
+        let first = self.bodies.first()?;
+        crater::crater_depth(&patch_input(p, k, first), patch)
     }
 
     /// The time-series columns for these bodies.
@@ -289,6 +319,19 @@ impl ImpactDiagnostics {
             }
         }
         out
+    }
+}
+
+/// The crater patch input of body `k` under impacting body `b`'s axis (up: against the impact).
+fn patch_input<'a>(p: &'a Particles, k: usize, b: &ImpactBody) -> PatchInput<'a> {
+    PatchInput {
+        positions: &p.x,
+        masses: &p.m,
+        ids: &p.id,
+        bodies: &p.body,
+        body: k as u32,
+        origin: b.point,
+        up: -b.axis,
     }
 }
 
@@ -669,6 +712,34 @@ mod tests {
             },
         ];
         (p, cfg)
+    }
+
+    #[test]
+    fn the_crater_patch_is_the_substrate_top_layer_near_the_axis_and_follows_its_material() {
+        let (mut p, cfg) = quarter_scene();
+        let imp = ImpactDiagnostics::new(&p, &cfg, &["particle".into(), "substrate".into()]);
+        // the moving body has no crater; the substrate's patch is its top layer within
+        // max(D/4, 3 dx) = 3 µm of the axis (D = 10 µm): the quarter disc of 1 µm columns
+        assert!(imp.crater_depth(&p, 0).is_none());
+        let patch = imp.craters[1].as_ref().unwrap();
+        assert_eq!(patch.radius_m, 3e-6);
+        let disc = (0..p.len())
+            .filter(|&i| p.body[i] == 1 && p.x[i].z > -1e-6)
+            .filter(|&i| p.x[i].x.hypot(p.x[i].y) <= 3e-6)
+            .count();
+        assert_eq!(patch.count, disc);
+        assert_eq!(imp.crater_depth(&p, 1), Some(0.0));
+        // sink the whole substrate by 2 µm and shuffle the particle order: the same material
+        // is found by id
+        for x in p.x.iter_mut().filter(|x| x.z < 0.0) {
+            x.z -= 2e-6;
+        }
+        let n = p.len();
+        p.x.swap(0, n - 1);
+        p.id.swap(0, n - 1);
+        p.body.swap(0, n - 1);
+        let d = imp.crater_depth(&p, 1).unwrap();
+        assert!((d - 2e-6).abs() < 1e-15, "{d}");
     }
 
     #[test]

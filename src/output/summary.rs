@@ -181,8 +181,10 @@ pub struct BodySummary {
     /// Splat diameter / height (the flattening ratio of the elongated-particle paper 2022, Table 2).
     #[serde(default)]
     pub diameter_height_ratio: f64,
-    /// For a body at rest at t = 0 (a substrate): its top at the impact axis at t = 0 minus now
-    /// (m; the top is the highest particle within Δp of the axis).
+    /// For a body at rest at t = 0 (a substrate): the depth of its surface on the first impacting
+    /// body's axis, at t = 0 minus now (m; positive for a depression), from the tracked top-layer
+    /// patch within max(D/4, 3Δp) of the axis fitted on the axis (`sph::analysis::crater`);
+    /// None without an impacting body.
     #[serde(default)]
     pub crater_depth_m: Option<f64>,
     /// Largest von Mises stress of the body over the sampled steps (Pa).

@@ -13,6 +13,12 @@ use crate::physics::jaumann::deviatoric_rate;
 use crate::physics::radial_return::radial_return;
 use crate::physics::thermal_state::{updated_temperature, StoredEnergy};
 
+/// At most this many fixed-point passes for the end-of-step pressure.
+const PRESSURE_PASSES: u32 = 3;
+/// A pass that moves the pressure by less than this fraction of |P(t)| + |P(t+Δt)| ends the
+/// iteration (each pass shrinks the change by a factor of about Δt Γ ρ̇/ρ ≪ 1).
+const PRESSURE_TOLERANCE: f64 = 1e-12;
+
 impl Simulation {
     /// Integrate ρ, S and e over Δt with the rates of pass 1 (half-step velocities at the new
     /// positions): ρ ← ρ + Δt ρ̇; S ← S + Δt (2G ė' + ΩS − SΩ); radial return, plastic work and
@@ -93,14 +99,26 @@ impl Simulation {
                 let dev_work = s_mid.component_mul(&d).sum() / rho_mid;
                 let pdv = drho[i] / (rho_mid * rho_mid);
                 // P̄ = ½(P(t) + P(ρ(t+Δt), e(t+Δt))) with e(t+Δt) itself depending on P̄: the
-                // predictor P(ρ(t+Δt), e(t)) plus two corrections (each divides the mismatch by
-                // about Δt Γ ρ̇/ρ), so the pressure work matches the pressure the force pass uses
+                // predictor P(ρ(t+Δt), e(t)) and up to three fixed-point passes (each divides
+                // the mismatch by about Δt Γ ρ̇/ρ), stopping once the pressure no longer moves
+                // (at the first pass for an EOS whose pressure does not depend on e), so the
+                // pressure work matches the pressure the force pass uses
                 let e_old = *e;
                 let mut p_new = mat.eos.pressure(*rho, e_old);
-                let mut rate_e = 0.0;
-                for _ in 0..3 {
+                let mut rate_e;
+                let mut passes = 0;
+                loop {
                     rate_e = 0.5 * (p0 + p_new) * pdv + dev_work;
-                    p_new = mat.eos.pressure(*rho, e_old + dt * rate_e);
+                    let p_next = mat.eos.pressure(*rho, e_old + dt * rate_e);
+                    passes += 1;
+                    let moved = (p_next - p_new).abs();
+                    p_new = p_next;
+                    if passes == PRESSURE_PASSES
+                        || moved <= PRESSURE_TOLERANCE * (p_new.abs() + p0.abs())
+                        || !moved.is_finite()
+                    {
+                        break;
+                    }
                 }
                 *de = rate_e;
                 *e = e_old + dt * rate_e;

@@ -19,9 +19,12 @@ impl Simulation {
     /// and the XSPH velocity are summed. The rates of the step over `dt` (s) take ∇W at the
     /// pair's mid-step separation x_ij − Δt/2 v_ij (v the half-step velocity), so that the
     /// internal work of the step matches the kinetic energy the two half kicks take to second
-    /// order (at the end-of-step separation the mismatch is first order in Δt; docs/sph.md). With the conservative correction the weights are m_j/ρ_i
-    /// and L = −(1/ρ_i) Σ m_j v_ij ⊗ C_i∇W, dρ/dt = −ρ_i tr L = Σ m_j v_ij·C_i∇W, with
-    /// C_i = B_i^-T (identity where B is not safely invertible) kept for pass 2.
+    /// order (at the end-of-step separation the mismatch is first order in Δt; docs/sph.md).
+    /// With the conservative correction the weights are m_j/ρ_i and
+    /// L = −(1/ρ_i) Σ m_j v_ij ⊗ C_i∇W, dρ/dt = −ρ_i tr L = Σ m_j v_ij·C_i∇W, C_i = B_i^-T
+    /// (identity where B is not safely invertible). L takes B at mid-step like its ∇W; the C_i
+    /// kept for pass 2 is built from the end-of-step geometry, where pass 2 evaluates ∇W, so
+    /// that the forces at the two ends of a step average to the mid-step rates.
     pub(super) fn rates<K: KernelShape>(&mut self, dt: f64) {
         let half = 0.5 * dt;
         let kernel = self.kernel;
@@ -86,6 +89,7 @@ impl Simulation {
                 let mut dr = 0.0;
                 let mut lm = Matrix3::zeros();
                 let mut b = Matrix3::zeros();
+                let mut b_end = Matrix3::zeros();
                 let mut xv = Vector3::zeros();
                 grid.for_each_within(&xi, r2max, |j, d2| {
                     if j == i {
@@ -116,6 +120,11 @@ impl Simulation {
                     if corr != KernelCorrection::Off {
                         b -= (vj * xij) * g.transpose();
                     }
+                    if cons {
+                        // pass 2 applies C_i at the end-of-step positions: its B is built there
+                        let xe = xi - x[j];
+                        b_end -= (vj * xe) * (xe * gf).transpose();
+                    }
                     if let Some(eps) = xsph {
                         xv -= (eps * 2.0 * m[j] / (rhoi + rho_e[j]) * kernel.w_of::<K>(r)) * vij;
                     }
@@ -131,14 +140,11 @@ impl Simulation {
                     KernelCorrection::Conservative => {
                         let inv_rho = 1.0 / rhoi;
                         lm *= inv_rho;
-                        b *= inv_rho;
-                        *ci = match correction_inverse(&b, dim) {
-                            Some(inv) => {
-                                lm *= inv;
-                                inv.transpose()
-                            }
-                            None => Matrix3::identity(),
-                        };
+                        if let Some(inv) = correction_inverse(&(b * inv_rho), dim) {
+                            lm *= inv;
+                        }
+                        *ci = correction_inverse(&(b_end * inv_rho), dim)
+                            .map_or(Matrix3::identity(), |inv| inv.transpose());
                         *drho = -rhoi * lm.trace();
                     }
                 }

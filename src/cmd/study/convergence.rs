@@ -4,24 +4,30 @@
 //! of convergence, the Richardson-extrapolated value and Roache's grid convergence index
 //! ([`super::richardson`]). A quantity in the asymptotic range is judged against its
 //! extrapolated value; one that is not (oscillating, diverging, an order outside 0.5-4, a GCI
-//! above 25 %, fewer than three spacings) is judged against the finest, smallest-CFL run and is left out of the
-//! recommendation. The quantities: by default, per body moving at t = 0, the maximum plastic
-//! strain and the flattening ratio, and per body at rest the crater depth; for a scene without a
-//! body at rest (a Taylor bar on a mirror wall) the final length and radius of the moving body and
-//! its maximum plastic strain. `--quantity BODY.KEY` (repeatable) picks any number of the body's
-//! summary instead (`final_length_m` = `splat_height_m`, `final_radius_m` = `max_radius_m`).
+//! above 25 %, fewer than three spacings) is judged against the finest, smallest-CFL run and is
+//! left out of the recommendation. The quantities: by default, per body moving at t = 0, the
+//! maximum plastic strain and the flattening ratio, and per body at rest the crater depth; for a
+//! scene without a body at rest (a Taylor bar on a mirror wall) the final length and radius of
+//! the moving body and its maximum plastic strain. `--quantity BODY.KEY` (repeatable) picks any
+//! number of the body's summary instead (`final_length_m` = `splat_height_m`, `final_radius_m` =
+//! `max_radius_m`).
 //!
-//! The error of a run is the largest relative error of its converging quantities (of all of them,
-//! against the finest run, when none converges); the Pareto
-//! front of wall time against that error is marked, and the recommended setting is the cheapest
-//! run on the front, at one of the three finest spacings (where the asymptotic range was
-//! established), whose error is within `--tolerance` (default 5 %); there is none when no
-//! quantity converges or no such run is within the tolerance. Writes `convergence.json` (`{scene,
-//! runs:[{spacing_m, cfl, particles, steps, wall_s, completed, max_rel_error, quantities:{name:
-//! value}, rel_errors:{name: value}}], extrapolation:{name:{extrapolation:{behaviour, order,
-//! extrapolated, gci_fine, spread} or null, judged_against, reference_value}}, reference:{spacing_m, cfl}, pareto:[run indices],
-//! recommended: index or null}`), `convergence.csv` and `convergence.png` (run time against
-//! error).
+//! The error of a run is the largest relative error of its converging quantities (of all of
+//! them, against the finest run, when none converges); the Pareto front of wall time against
+//! that error is marked, and the recommended setting is the cheapest run on the front, at one of
+//! the three finest spacings (where the asymptotic range was established), whose error is within
+//! `--tolerance` (default 5 %); there is none when no quantity converges or no such run is
+//! within the tolerance. Writes `convergence.json`, `convergence.csv` and `convergence.png` (run
+//! time against error). The JSON:
+//!
+//! ```text
+//! {scene,
+//!  runs: [{spacing_m, cfl, particles, steps, wall_s, completed, max_rel_error,
+//!          quantities: {name: value}, rel_errors: {name: value}}],
+//!  extrapolation: {name: {extrapolation: {behaviour, order, extrapolated, gci_fine, spread}
+//!                         or null, judged_against, reference_value}},
+//!  reference: {spacing_m, cfl}, pareto: [run indices], recommended: index or null}
+//! ```
 
 use super::plot::{self, Mark, Panel, Series};
 use super::richardson::{three_grid, Extrapolation};
