@@ -115,3 +115,34 @@ fn alcu_random_alloy_matches_lammps() {
 fn al_mm_finnis_sinclair_matches_lammps() {
     check_potential("Al_mm.eam.fs", 4.05, &[1.0]);
 }
+
+/// A potential file whose path has a space, `#`, `$`, `;`, a backtick and a single quote is
+/// written quoted into LAMMPS's deck, and LAMMPS reads that same file (the energies match splat's);
+/// a path with a newline, which would end the `pair_coeff` line and start a command of its own, is
+/// refused before LAMMPS is started.
+#[test]
+fn potential_paths_with_deck_syntax_reach_lammps_as_one_word_and_a_newline_is_refused() {
+    require_lmp();
+    let base = std::env::temp_dir().join(format!("splat-deck-{}", std::process::id()));
+    let dir = base.join("a b #1 $x;`y` it's");
+    std::fs::create_dir_all(&dir).unwrap();
+    let pot = dir.join("Cu u3 $HOME.eam");
+    std::fs::copy(potential("Cu_u3.eam"), &pot).unwrap();
+    let eam = Eam::read(&pot).unwrap();
+    let species = vec![(eam.elements[0].clone(), eam.masses[0], 1.0)];
+    let (_, r) = configs(3.615, &species).remove(0);
+    let sys = build(&r).unwrap();
+    let rep = md::compare::check(&eam, &sys, 0, 0.001).unwrap();
+    assert!(rep.pe_rel < 1e-10, "dPE/PE {:.2e}", rep.pe_rel);
+
+    let evil = base.join("x\nshell touch pwned");
+    std::fs::create_dir_all(&evil).unwrap();
+    let pot2 = evil.join("Cu_u3.eam");
+    std::fs::copy(potential("Cu_u3.eam"), &pot2).unwrap();
+    let eam2 = Eam::read(&pot2).unwrap();
+    let e = md::compare::check(&eam2, &sys, 0, 0.001)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("control character"), "{e}");
+    std::fs::remove_dir_all(&base).unwrap();
+}

@@ -13,6 +13,23 @@ pub mod values;
 
 use anyhow::{bail, Context, Result};
 
+/// Most worker threads per core a `--threads` value may ask for: more only adds switching, and
+/// a huge count would try to start that many OS threads.
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
+/// Check a `--threads` value: at least 1 and at most [`MAX_THREADS_PER_CORE`] × the cores.
+pub fn check_threads(threads: Option<usize>) -> Result<()> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let max = MAX_THREADS_PER_CORE * cores;
+    match threads {
+        Some(n) if n == 0 || n > max => bail!(
+            "--threads: expected 1 to {max} ({MAX_THREADS_PER_CORE} per core on this machine's \
+             {cores} cores), got {n}"
+        ),
+        _ => Ok(()),
+    }
+}
+
 /// Run `f` on a rayon pool of `threads` workers (`None`: one per core), the `--threads` option of
 /// every command that computes. Results never depend on the number: the solvers' reductions are
 /// ordered independently of it.
@@ -20,9 +37,7 @@ pub fn with_threads<T: Send>(
     threads: Option<usize>,
     f: impl FnOnce() -> Result<T> + Send,
 ) -> Result<T> {
-    if threads == Some(0) {
-        bail!("--threads: expected at least 1");
-    }
+    check_threads(threads)?;
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()

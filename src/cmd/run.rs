@@ -15,6 +15,7 @@ use crate::output::colormap::{INFERNO, VIRIDIS};
 use crate::output::fields::{Field, FieldsWriter, Frame, Values};
 use crate::output::figures::{self, SectionPoint};
 use crate::output::impact::{self, ImpactDiagnostics};
+use crate::output::schedule::next_after;
 use crate::output::style;
 use crate::output::summary::{BodySummary, EnergySummary, RunStatus, Summary, Verdict};
 use crate::output::timeseries::{self, TimeSeries};
@@ -278,18 +279,14 @@ impl Run<'_> {
             if self.ts.last(&timeseries::STEP) != Some(sim.step_count() as f64) {
                 self.ts.push(row);
             }
-            while self.rs.next_timeseries <= t {
-                self.rs.next_timeseries += o.timeseries_interval;
-            }
+            self.rs.next_timeseries = next_after(self.rs.next_timeseries, t, o.timeseries_interval);
         }
         if force || t >= self.rs.next_frame {
             if self.fields.last_step() != Some(sim.step_count()) {
                 self.fields.write(&make_frame(sim, &o.fields))?;
                 self.ts.write(&self.dir)?;
             }
-            while self.rs.next_frame <= t {
-                self.rs.next_frame += o.interval;
-            }
+            self.rs.next_frame = next_after(self.rs.next_frame, t, o.interval);
         }
         Ok(())
     }
@@ -500,9 +497,11 @@ fn run_sph(
             break Ok(());
         }
         if sim.time() >= run.rs.next_checkpoint {
-            while run.rs.next_checkpoint <= sim.time() {
-                run.rs.next_checkpoint += sc.output.checkpoint_interval;
-            }
+            run.rs.next_checkpoint = next_after(
+                run.rs.next_checkpoint,
+                sim.time(),
+                sc.output.checkpoint_interval,
+            );
             let wall = wall0 + start.elapsed().as_secs_f64();
             if let Err(e) = run.checkpoint(&sim, wall) {
                 bar.finish_and_clear();

@@ -52,7 +52,8 @@ pub fn export(path: &Path, out: Option<&Path>) -> Result<PathBuf> {
     let _ = writeln!(
         s,
         "# {}: {}\n# written by splat lammps export (run: mpirun -np N lmp -in in.lmp)",
-        sc.name, sc.description
+        lammps::comment(&sc.name),
+        lammps::comment(&sc.description)
     );
     let _ = writeln!(
         s,

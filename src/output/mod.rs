@@ -13,6 +13,7 @@ pub mod md_figures;
 pub mod md_lammps;
 pub mod probes;
 pub mod process;
+pub mod schedule;
 pub mod style;
 pub mod summary;
 pub mod table;

@@ -148,9 +148,7 @@ impl ProbeRecorder {
                 scheme,
             ));
             self.last_step[k] = Some(sim.step_count());
-            while self.next[k] <= t {
-                self.next[k] += self.interval[k];
-            }
+            self.next[k] = super::schedule::next_after(self.next[k], t, self.interval[k]);
         }
     }
 

@@ -267,9 +267,7 @@ impl ProcessRecorder {
                     self.rows.push(r);
                 }
             }
-            while self.next <= t {
-                self.next += self.interval;
-            }
+            self.next = super::schedule::next_after(self.next, t, self.interval);
         }
         Ok(self)
     }
@@ -316,9 +314,7 @@ impl ProcessRecorder {
         if self.rows.last().is_some_and(|r| r[TRACER_TIME] == t) {
             return;
         }
-        while self.next <= t {
-            self.next += self.interval;
-        }
+        self.next = super::schedule::next_after(self.next, t, self.interval);
         let p = sim.particles();
         let mut at = vec![usize::MAX; p.len()];
         for (k, &id) in p.id.iter().enumerate() {

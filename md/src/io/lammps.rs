@@ -10,6 +10,46 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+/// One argument of a LAMMPS input command (a file name, a species name), written so that LAMMPS
+/// reads it back as that single word and nothing else. LAMMPS splits a line at whitespace, starts
+/// a comment at `#` and substitutes variables at `$`, except between quotes, where both are
+/// literal and the quotes are removed (LAMMPS manual, "Parsing rules"). So a word made only of
+/// letters, digits and `_ - . / + = : , @ %` is written bare; any other is put between double
+/// quotes, or single quotes when it contains a double quote. What no quoting can carry is
+/// refused: an empty word, a control character (a newline would end the command and start
+/// another, e.g. `shell ...`), or both quote characters.
+pub fn word(w: &str) -> Result<String> {
+    let what = |why: &str| {
+        Error::Invalid(format!(
+            "cannot write {w:?} into a LAMMPS input deck: {why}"
+        ))
+    };
+    if w.is_empty() {
+        return Err(what("it is empty"));
+    }
+    if w.chars().any(char::is_control) {
+        return Err(what("it contains a control character (newline, tab, ...)"));
+    }
+    let bare = |c: char| c.is_ascii_alphanumeric() || "_-./+=:,@%".contains(c);
+    if w.chars().all(bare) {
+        Ok(w.to_string())
+    } else if !w.contains('"') {
+        Ok(format!("\"{w}\""))
+    } else if !w.contains('\'') {
+        Ok(format!("'{w}'"))
+    } else {
+        Err(what("it contains both a single and a double quote"))
+    }
+}
+
+/// Free text (a scene's name or description) for a `#` comment line of a deck: control characters
+/// become spaces, so the text cannot end the comment and start a command.
+pub fn comment(text: &str) -> String {
+    text.chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect()
+}
+
 /// LAMMPS `boundary` letters for a system: `p` periodic, `s` shrink-wrapped (free).
 pub fn boundary(sys: &System) -> String {
     sys.pbc
@@ -38,7 +78,7 @@ pub fn write_data(path: &Path, sys: &System) -> Result<()> {
     }
     let _ = writeln!(s, "\nMasses\n");
     for (t, m) in sys.masses.iter().enumerate() {
-        let _ = writeln!(s, "{} {m:?} # {}", t + 1, sys.species[t]);
+        let _ = writeln!(s, "{} {m:?} # {}", t + 1, comment(&sys.species[t]));
     }
     let _ = writeln!(s, "\nAtoms # atomic\n");
     for (i, x) in sys.x.iter().enumerate() {
@@ -62,10 +102,14 @@ pub fn write_data(path: &Path, sys: &System) -> Result<()> {
 /// The `pair_style` and `pair_coeff` lines for a potential and the system's species.
 pub fn pair_lines(eam: &Eam, sys: &System) -> Result<String> {
     let file = |p: &PathBuf| {
-        std::fs::canonicalize(p)
-            .unwrap_or_else(|_| p.clone())
-            .display()
-            .to_string()
+        let p = std::fs::canonicalize(p).unwrap_or_else(|_| p.clone());
+        match p.to_str() {
+            Some(s) => word(s),
+            None => Err(Error::Invalid(format!(
+                "cannot write {} into a LAMMPS input deck: the path is not UTF-8",
+                p.display()
+            ))),
+        }
     };
     let mut s = format!("pair_style {}\n", eam.format.pair_style());
     match eam.format {
@@ -74,15 +118,20 @@ pub fn pair_lines(eam: &Eam, sys: &System) -> Result<String> {
                 let e = eam.element_index(sp).ok_or_else(|| {
                     Error::Invalid(format!("species '{sp}' is not in the potential"))
                 })?;
-                let _ = writeln!(s, "pair_coeff {0} {0} {1}", t + 1, file(&eam.files[e]));
+                let _ = writeln!(s, "pair_coeff {0} {0} {1}", t + 1, file(&eam.files[e])?);
             }
         }
         Format::Setfl | Format::Fs => {
+            let species = sys
+                .species
+                .iter()
+                .map(|sp| word(sp))
+                .collect::<Result<Vec<_>>>()?;
             let _ = writeln!(
                 s,
                 "pair_coeff * * {} {}",
-                file(&eam.files[0]),
-                sys.species.join(" ")
+                file(&eam.files[0])?,
+                species.join(" ")
             );
         }
     }
@@ -312,4 +361,42 @@ pub fn run_lmp(dir: &Path, prefix: &[String], extra: &[&str]) -> Result<()> {
         )));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plain_words_stay_bare_and_the_rest_is_quoted_so_lammps_reads_one_literal_word() {
+        assert_eq!(
+            word("/usr/share/lammps/potentials/Cu_u3.eam").unwrap(),
+            "/usr/share/lammps/potentials/Cu_u3.eam"
+        );
+        assert_eq!(word("Al").unwrap(), "Al");
+        // whitespace, comment, variable and shell characters: double quotes
+        assert_eq!(word("/a b/#1 $x;`y`&").unwrap(), "\"/a b/#1 $x;`y`&\"");
+        assert_eq!(word("it's").unwrap(), "\"it's\"");
+        // a double quote inside: single quotes
+        assert_eq!(word("a\"b").unwrap(), "'a\"b'");
+    }
+
+    #[test]
+    fn what_no_quoting_can_carry_is_refused() {
+        for bad in [
+            "",
+            "x\nshell touch pwned",
+            "a\rb",
+            "tab\there",
+            "nul\0",
+            "both'\"",
+        ] {
+            let e = word(bad).unwrap_err().to_string();
+            assert!(
+                e.contains("cannot write") && e.contains("LAMMPS input deck"),
+                "{e}"
+            );
+        }
+        assert_eq!(comment("name\nshell touch x\r"), "name shell touch x ");
+    }
 }

@@ -51,6 +51,7 @@ pub fn resume(
 }
 
 fn in_pool(threads: Option<usize>, f: impl FnOnce() -> Result<()> + Send) -> Result<()> {
+    crate::cmd::check_threads(threads).map_err(|e| Error::Invalid(e.to_string()))?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()

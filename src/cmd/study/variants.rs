@@ -155,16 +155,17 @@ impl Runner {
         let scene_text = std::fs::read_to_string(scene)
             .with_context(|| format!("reading {}", scene.display()))?;
         let c = cores();
+        let max_jobs = crate::cmd::MAX_THREADS_PER_CORE * c;
         let jobs = match a.jobs {
-            Some(0) => bail!("--jobs: expected at least 1"),
+            Some(j) if j == 0 || j > max_jobs => bail!(
+                "--jobs: expected 1 to {max_jobs} ({} per core on this machine's {c} cores), got {j}",
+                crate::cmd::MAX_THREADS_PER_CORE
+            ),
             Some(j) => j,
             None => c.min(max_parallel.max(1)),
         };
-        let threads = match a.threads {
-            Some(0) => bail!("--threads: expected at least 1"),
-            Some(t) => t,
-            None => (c / jobs).max(1),
-        };
+        crate::cmd::check_threads(a.threads)?;
+        let threads = a.threads.unwrap_or((c / jobs).max(1));
         let mut extra = Vec::new();
         if !a.figures {
             extra.push("output.figures=false".to_string());

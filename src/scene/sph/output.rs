@@ -53,6 +53,11 @@ fn default_output(end_time: f64) -> OutputSpec {
     }
 }
 
+/// Most field frames, time-series rows and checkpoints a run may write (end_time / interval).
+pub const MAX_FRAMES: f64 = 1e4;
+pub const MAX_TIMESERIES_ROWS: f64 = 1e6;
+pub const MAX_CHECKPOINTS: f64 = 1e4;
+
 fn read_output(o: &Table, end_time: f64) -> Res<OutputSpec> {
     o.allow(&[
         "interval",
@@ -62,13 +67,29 @@ fn read_output(o: &Table, end_time: f64) -> Res<OutputSpec> {
         "figures",
     ])?;
     let mut d = default_output(end_time);
-    if let Some(x) = o.opt_positive("interval", Kind::Time)? {
+    // each interval bounds how many outputs the run writes: refuse one that would write more
+    // than the bound (a field frame holds every particle; a checkpoint rewrites the state)
+    let bounded = |key: &str, max: f64| -> Res<Option<f64>> {
+        match o.opt_positive(key, Kind::Time)? {
+            Some(x) if end_time / x > max => Err(o.err(
+                key,
+                format!(
+                    "{x:.4e} s over solver.end_time = {end_time:.4e} s would write {:.3e} \
+                     outputs; expected at most {max:e} (an interval of at least {:.4e} s)",
+                    end_time / x,
+                    end_time / max
+                ),
+            )),
+            other => Ok(other),
+        }
+    };
+    if let Some(x) = bounded("interval", MAX_FRAMES)? {
         d.interval = x;
     }
-    if let Some(x) = o.opt_positive("timeseries_interval", Kind::Time)? {
+    if let Some(x) = bounded("timeseries_interval", MAX_TIMESERIES_ROWS)? {
         d.timeseries_interval = x;
     }
-    if let Some(x) = o.opt_positive("checkpoint_interval", Kind::Time)? {
+    if let Some(x) = bounded("checkpoint_interval", MAX_CHECKPOINTS)? {
         d.checkpoint_interval = x;
     }
     if let Some(f) = o.opt_str_list("fields", Some(OUTPUT_FIELDS))? {

@@ -72,10 +72,17 @@ pub struct Args {
 }
 
 fn velocity_arg(name: &str, s: &str) -> Result<f64> {
-    crate::scene::units::parse_quantity(s, Kind::Velocity)
-        .map(f64::abs)
-        .map_err(|e| anyhow!("--{name} {s}: {e}; expected a velocity like \"600 m/s\""))
+    let v = crate::scene::units::parse_quantity(s, Kind::Velocity)
+        .map_err(|e| anyhow!("--{name} {s}: {e}; expected a velocity like \"600 m/s\""))?;
+    if !(v > 0.0 && v.is_finite()) {
+        bail!("--{name} {s}: expected a positive speed like \"600 m/s\"");
+    }
+    Ok(v)
 }
+
+/// The narrowest bracket the search may ask for, as a share of the initial bracket: about 13
+/// bisection rounds from it (a tolerance of 0 would bisect forever).
+const MIN_TOLERANCE_SHARE: f64 = 1e-4;
 
 pub fn main(a: Args) -> Result<()> {
     let study = Study::open("critical-velocity", &a.scene, &a.set, a.out.as_deref())?;
@@ -147,6 +154,13 @@ fn plan(a: &Args, cv: &CvTable) -> Result<Plan> {
         Some(s) => velocity_arg("tolerance", s)?,
         None => cv.tolerance.unwrap_or(20.0),
     };
+    let min_tol = MIN_TOLERANCE_SHARE * (hi - lo);
+    if tolerance < min_tol {
+        bail!(
+            "tolerance {tolerance} m/s: expected at least {min_tol} m/s ({MIN_TOLERANCE_SHARE} of \
+             the bracket {lo}-{hi} m/s)"
+        );
+    }
     let scan = a.scan.or(cv.scan.map(|s| s as usize)).unwrap_or(6);
     if scan < 2 {
         bail!("--scan {scan}: expected at least 2 points (the bracket's ends)");

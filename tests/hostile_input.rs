@@ -1,0 +1,180 @@
+//! Hostile and careless input against the command line: each case asserts the exit code, one
+//! clear line naming the file and key (or the option), no backtrace, and no output folder left
+//! behind. One case per mechanism fixed so far: output schedules that cannot end or would write
+//! without bound, thread and job counts that would start unbounded OS threads, a study search that
+//! cannot end, and scene text that would reach a LAMMPS command.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("splat-hostile-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn splat(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_splat"))
+        .args(args)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("running splat")
+}
+
+/// The command failed with exit code 1 and one line on stderr that contains every one of
+/// `needles`, with no panic or backtrace, and `out` was not created.
+fn refused(args: &[&str], needles: &[&str], out: &Path) -> String {
+    let o = splat(args);
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{args:?}: exit code; stderr:\n{err}"
+    );
+    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{args:?}: expected one line, got:\n{err}");
+    for n in needles {
+        assert!(
+            lines[0].contains(n),
+            "{args:?}: {n:?} not in {:?}",
+            lines[0]
+        );
+    }
+    assert!(
+        !err.contains("panicked") && !err.contains("backtrace"),
+        "{args:?}: {err}"
+    );
+    assert!(!out.exists(), "{args:?} left {}", out.display());
+    lines[0].to_string()
+}
+
+#[test]
+fn output_intervals_that_would_write_without_bound_are_refused_with_the_key() {
+    let d = scratch("intervals");
+    let out = d.join("run");
+    let scene = root().join("cases/default.toml");
+    let scene = scene.to_str().unwrap();
+    for (key, needle) in [
+        ("output.interval", "output.interval"),
+        ("output.timeseries_interval", "output.timeseries_interval"),
+        ("output.checkpoint_interval", "output.checkpoint_interval"),
+    ] {
+        let set = format!("{key}=\"1e-30 s\"");
+        let o = out.to_str().unwrap();
+        refused(
+            &["run", scene, "--set", &set, "--out", o, "--quiet"],
+            &["cases/default.toml", needle, "expected at most"],
+            &out,
+        );
+    }
+}
+
+#[test]
+fn thread_and_job_counts_beyond_the_machine_are_refused() {
+    let d = scratch("threads");
+    let out = d.join("run");
+    let o = out.to_str().unwrap();
+    let scene = root().join("cases/coldspray_cu_fast.toml");
+    let scene = scene.to_str().unwrap();
+    for n in ["0", "100000"] {
+        refused(
+            &["run", scene, "--threads", n, "--out", o, "--quiet"],
+            &["--threads", "expected 1 to"],
+            &out,
+        );
+    }
+    refused(
+        &[
+            "sweep",
+            scene,
+            "--set",
+            "solver.cfl=0.2,0.3",
+            "--jobs",
+            "100000",
+            "--out",
+            o,
+        ],
+        &["--jobs", "expected 1 to"],
+        &out,
+    );
+}
+
+#[test]
+fn a_critical_velocity_search_that_cannot_end_is_refused_before_it_runs() {
+    let d = scratch("cv");
+    let out = d.join("cv");
+    let o = out.to_str().unwrap();
+    let scene = root().join("cases/coldspray_cu_fast.toml");
+    let scene = scene.to_str().unwrap();
+    refused(
+        &[
+            "critical-velocity",
+            scene,
+            "--tolerance",
+            "0 m/s",
+            "--out",
+            o,
+        ],
+        &["--tolerance", "positive"],
+        &out,
+    );
+    refused(
+        &[
+            "critical-velocity",
+            scene,
+            "--tolerance=-20 m/s",
+            "--out",
+            o,
+        ],
+        &["--tolerance", "positive"],
+        &out,
+    );
+    refused(
+        &[
+            "critical-velocity",
+            scene,
+            "--tolerance",
+            "1e-9 m/s",
+            "--out",
+            o,
+        ],
+        &["tolerance", "expected at least"],
+        &out,
+    );
+}
+
+/// A scene name and description are free text: a newline in them must not start a LAMMPS
+/// command (`shell ...`) in the exported deck.
+#[test]
+fn scene_text_with_a_newline_stays_inside_the_deck_comment() {
+    let d = scratch("deck");
+    let text = std::fs::read_to_string(root().join("cases/md_al_sphere_impact_fast.toml")).unwrap();
+    let text = text.replace(
+        "description = \"",
+        "description = \"x\\nshell touch pwned\\nrun 0\\n",
+    );
+    // the potential is named relative to the scene's folder or the LAMMPS potentials folder
+    let scene = d.join("evil.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = d.join("deck");
+    let o = splat(&[
+        "lammps",
+        "export",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let deck = std::fs::read_to_string(out.join("in.lmp")).unwrap();
+    for l in deck.lines() {
+        let w = l.split_whitespace().next().unwrap_or("");
+        assert!(w != "shell", "deck line runs a shell command: {l}");
+    }
+    assert_eq!(deck.lines().filter(|l| l.starts_with("run ")).count(), 1);
+    assert!(deck.contains("x shell touch pwned run 0"), "{deck}");
+}
