@@ -172,3 +172,71 @@ fn stopped_and_resumed_run_is_identical_to_an_uninterrupted_one() {
     );
     std::fs::remove_dir_all(&root).ok();
 }
+
+/// SIGINT stops the run between two steps with a checkpoint of that step and a `summary.json` of
+/// status `interrupted` (exit code 1); `--resume` continues it to outputs identical byte for byte
+/// to an uninterrupted run's.
+#[test]
+fn an_interrupted_run_says_so_and_resumes_identically() {
+    let root = scratch("sigint");
+    let scene = root.join("scene.toml");
+    std::fs::write(
+        &scene,
+        SCENE
+            .replace("steps = 500", "steps = 1500")
+            .replace("checkpoint_every = 100", "checkpoint_every = 1000"),
+    )
+    .unwrap();
+    let (a, b) = (root.join("a"), root.join("b"));
+    ok(splat()
+        .args(["run", "--quiet", "--threads", "2", "--out"])
+        .arg(&a)
+        .arg(&scene));
+    let child = splat()
+        .args(["run", "--quiet", "--threads", "2", "--out"])
+        .arg(&b)
+        .arg(&scene)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // under way once the trajectory has its first frames
+    let traj = b.join("traj.extxyz.partial");
+    let t0 = std::time::Instant::now();
+    while std::fs::metadata(&traj).map_or(0, |m| m.len()) == 0 {
+        assert!(t0.elapsed().as_secs() < 120, "the run did not start");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    let k = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(k.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    let s: serde_json::Value =
+        serde_json::from_slice(&read(&b, "summary.json")).expect("summary.json");
+    assert_ne!(s["status"], "completed", "the run ended before the signal");
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("interrupted by SIGINT") && err.contains("--resume"),
+        "{err}"
+    );
+    assert_eq!(s["status"], "interrupted");
+    assert!(!b.join("traj.extxyz").exists());
+    ok(splat()
+        .args(["run", "--quiet", "--threads", "1", "--resume"])
+        .arg(&b));
+    for f in [
+        "thermo.csv",
+        "traj.extxyz",
+        "final.extxyz",
+        "cna_fractions.csv",
+    ] {
+        assert!(
+            read(&a, f) == read(&b, f),
+            "{f} differs after the interrupt and resume"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}

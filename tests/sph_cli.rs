@@ -504,3 +504,178 @@ fn a_blow_up_says_when_where_and_which_particle_and_keeps_the_outputs() {
     assert!(out.join("fields.h5").exists() && out.join("fields.xdmf").exists());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// SIGINT and SIGTERM stop a run between two steps with a checkpoint of the state it reached and
+/// status `interrupted` (exit code 1, one line saying how to resume); `--resume` then gives the
+/// numbers and the time series of the run that was never stopped.
+#[test]
+fn an_interrupted_run_says_so_and_resumes_to_the_same_numbers() {
+    let d = scratch("sigint");
+    let text = TINY
+        .replace("end_time = \"4 ns\"", "end_time = \"30 ns\"")
+        .replace(
+            "checkpoint_interval = \"1 ns\"",
+            "checkpoint_interval = \"20 ns\"",
+        )
+        .replace("interval = \"1 ns\"", "interval = \"5 ns\"");
+    let scene = write_scene(&d, "tiny.toml", &text);
+    let full = d.join("full");
+    ok(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        full.to_str().unwrap(),
+        "--quiet",
+        "--threads",
+        "1",
+    ]);
+    for sig in ["INT", "TERM"] {
+        let stopped = d.join(format!("stopped-{sig}"));
+        let child = splat()
+            .args([
+                "run",
+                scene.to_str().unwrap(),
+                "--out",
+                stopped.to_str().unwrap(),
+                "--quiet",
+                "--threads",
+                "1",
+            ])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        // signal once the run is under way: its first time-series row is written with the
+        // first field frame
+        let ts = stopped.join("timeseries.csv");
+        let t0 = std::time::Instant::now();
+        while !ts.exists() {
+            assert!(t0.elapsed().as_secs() < 120, "the run did not start");
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        let k = std::process::Command::new("kill")
+            .args([&format!("-{sig}"), &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(k.success());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        let s = summary(&stopped);
+        assert_ne!(
+            s["status"], "completed",
+            "the run ended before the signal: lengthen the scene"
+        );
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(
+            err.contains(&format!("interrupted by SIG{sig}")) && err.contains("--resume"),
+            "{err}"
+        );
+        assert_eq!(s["status"], "interrupted");
+        assert!(s["time_s"].as_f64().unwrap() < 30e-9);
+        ok(&[
+            "run",
+            "--resume",
+            stopped.to_str().unwrap(),
+            "--quiet",
+            "--threads",
+            "1",
+        ]);
+        assert_eq!(numbers(&full), numbers(&stopped), "SIG{sig}");
+        same_text(
+            &read(&full, "timeseries.csv"),
+            &read(&stopped, "timeseries.csv"),
+            "timeseries.csv",
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A study stopped by SIGINT forwards one SIGTERM to its running children (each in its own
+/// process group), which stop with a checkpoint; the study exits 1 saying so, and the same
+/// command then resumes the interrupted runs and reuses the finished ones, ending with the
+/// numbers of a study that was never stopped.
+#[test]
+fn an_interrupted_study_stops_its_runs_and_the_same_command_finishes_it() {
+    let d = scratch("sweep-sigint");
+    let text = TINY
+        .replace("end_time = \"4 ns\"", "end_time = \"30 ns\"")
+        .replace(
+            "checkpoint_interval = \"1 ns\"",
+            "checkpoint_interval = \"20 ns\"",
+        )
+        .replace("interval = \"1 ns\"", "interval = \"5 ns\"");
+    let scene = write_scene(&d, "tiny.toml", &text);
+    let sweep = |out: &Path| {
+        let mut c = splat();
+        c.args([
+            "sweep",
+            scene.to_str().unwrap(),
+            "--set",
+            "solver.cfl=0.2,0.3",
+            "--jobs",
+            "2",
+            "--threads",
+            "1",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        c
+    };
+    let (clean, stopped) = (d.join("clean"), d.join("stopped"));
+    let o = sweep(&clean).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let child = sweep(&stopped)
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // once both runs are under way
+    let t0 = std::time::Instant::now();
+    loop {
+        let started = std::fs::read_dir(stopped.join("runs"))
+            .map(|r| {
+                r.flatten()
+                    .filter(|e| e.path().join("timeseries.csv").exists())
+                    .count()
+            })
+            .unwrap_or(0);
+        if started == 2 {
+            break;
+        }
+        assert!(t0.elapsed().as_secs() < 120, "the runs did not start");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(50));
+    let k = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(k.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("interrupted by SIGINT"), "{err}");
+    let statuses: Vec<Value> = std::fs::read_dir(stopped.join("runs"))
+        .unwrap()
+        .flatten()
+        .map(|e| summary(&e.path())["status"].clone())
+        .collect();
+    assert!(
+        statuses.iter().any(|s| s == "interrupted"),
+        "no run was stopped by the forwarded signal: {statuses:?}"
+    );
+    let o = sweep(&stopped).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for e in std::fs::read_dir(clean.join("runs")).unwrap().flatten() {
+        let name = e.file_name();
+        assert_eq!(
+            numbers(&e.path()),
+            numbers(&stopped.join("runs").join(&name)),
+            "{name:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -7,6 +7,7 @@ pub mod bridge;
 pub mod lammps;
 pub mod md;
 pub mod run;
+pub mod signals;
 pub mod study;
 pub mod validate;
 pub mod values;

@@ -473,6 +473,7 @@ fn run_sph(
             eprintln!("splat:   {line}");
         }
     }
+    crate::cmd::signals::install()?;
     let bar = progress_bar(a.quiet);
     let start = Instant::now();
     let mut steps_here = 0u64;
@@ -495,6 +496,11 @@ fn run_sph(
         let done = sim.time() >= sc.end_time || sc.max_steps.is_some_and(|m| sim.step_count() >= m);
         if done {
             break Ok(());
+        }
+        if let Some(sig) = crate::cmd::signals::received() {
+            bar.finish_and_clear();
+            let wall = wall0 + start.elapsed().as_secs_f64();
+            return interrupted(run, &sim, wall, threads, sig);
         }
         if sim.time() >= run.rs.next_checkpoint {
             run.rs.next_checkpoint = next_after(
@@ -547,6 +553,35 @@ fn run_sph(
     let wall = wall0 + start.elapsed().as_secs_f64();
     let failed = outcome.as_ref().err().map(|e| e.to_string());
     finish(run, &sim, wall, threads, failed, a)
+}
+
+/// A run stopped by SIGINT or SIGTERM between two steps: a checkpoint of the state it reached
+/// (from which `--resume` continues exactly: no sample is added at the stop, so the outputs
+/// continue as if it had not stopped), `timeseries.csv` and the probes up to the last sample,
+/// and `summary.json` with status `interrupted`; then the error that says so.
+fn interrupted(mut run: Run, sim: &Simulation, wall: f64, threads: usize, sig: i32) -> Result<()> {
+    let (sc, dir) = (run.sc, run.dir.clone());
+    let what = crate::cmd::signals::name(sig);
+    run.checkpoint(sim, wall)?;
+    run.ts.write(&dir)?;
+    let mut summary = make_summary(sc, sim, &run, wall, threads, None);
+    summary.status = RunStatus::Interrupted;
+    summary.error = Some(format!("interrupted by {what}"));
+    summary.min_dt_s = run.rs.min_dt.is_finite().then_some(run.rs.min_dt);
+    summary.max_density_ratio = run
+        .rs
+        .max_density_ratio
+        .is_finite()
+        .then_some(run.rs.max_density_ratio);
+    summary.write(&dir)?;
+    bail!(
+        "{}: interrupted by {what} at t = {:.4e} s (step {}); the checkpoint holds that state: \
+         continue with `splat run --resume {}`",
+        run.scene_file,
+        sim.time(),
+        sim.step_count(),
+        dir.display()
+    )
 }
 
 /// The end of a run (completed or failed): the final sample in every output, the checkpoint of

@@ -66,6 +66,9 @@ pub enum RunStatus {
     /// `"max_steps"`: the run was stopped by `solver.max_steps` before its end time; the outputs
     /// are complete up to there.
     MaxSteps,
+    /// `"interrupted"`: stopped by SIGINT or SIGTERM before its end time; a checkpoint of the
+    /// state it reached is in the folder and `splat run --resume` continues it exactly.
+    Interrupted,
     /// `"failed"`: the solver stopped it (blow-up, a particle out of the domain, ...); `error`
     /// says where and why, and the outputs hold everything up to then.
     Failed,
@@ -76,12 +79,13 @@ pub enum RunStatus {
 
 impl RunStatus {
     /// The name written in the JSON files (`completed`, `energy_tolerance_exceeded`,
-    /// `max_steps`, `failed`, `error`).
+    /// `max_steps`, `interrupted`, `failed`, `error`).
     pub fn as_str(self) -> &'static str {
         match self {
             RunStatus::Completed => "completed",
             RunStatus::EnergyToleranceExceeded => "energy_tolerance_exceeded",
             RunStatus::MaxSteps => "max_steps",
+            RunStatus::Interrupted => "interrupted",
             RunStatus::Failed => "failed",
             RunStatus::Error => "error",
         }

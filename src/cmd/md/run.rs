@@ -152,8 +152,72 @@ fn run_scene(
             "step", "time_ps", "T_K", "PE_eV", "Etot_eV", "P_bar"
         );
     }
+    // a checkpoint of the state now: the trajectory up to here, the thermo rows, the analysis
+    let save = |sim: &Simulation,
+                csv: &String,
+                traj: &mut std::fs::File,
+                analysis: &Option<Impact>|
+     -> Result<()> {
+        traj.sync_data().map_err(|e| Error::io(&traj_path, e))?;
+        let traj_bytes = traj
+            .stream_position()
+            .map_err(|e| Error::io(&traj_path, e))?;
+        let st = sim.state();
+        Checkpoint {
+            header: Header {
+                scene_path: sc.path.clone(),
+                scene_text: sc.text.clone(),
+                step: st.step,
+                ago: st.ago,
+                last_build: st.last_build,
+                builds: st.builds,
+                atoms: n,
+                thermo_csv: csv.clone(),
+                traj_bytes,
+                analysis: analysis
+                    .as_ref()
+                    .map(|a| a.save_state())
+                    .unwrap_or(serde_json::Value::Null),
+                wall_s: wall0 + t0.elapsed().as_secs_f64(),
+            },
+            state: st,
+        }
+        .write(dir)
+        .map(|_| ())
+    };
+    crate::cmd::signals::install().map_err(|e| Error::Invalid(format!("signal handlers: {e}")))?;
     let first = sim.step;
     while sim.step < sc.steps {
+        if let Some(sig) = crate::cmd::signals::received() {
+            // stop between two steps with a checkpoint of this state: `--resume` continues it
+            // exactly, and summary.json says the run is not complete
+            save(&sim, &csv, &mut traj, &analysis)?;
+            write_atomic(&dir.join("thermo.csv"), csv.as_bytes())?;
+            let what = crate::cmd::signals::name(sig);
+            let summary = serde_json::json!({
+                "name": sc.name,
+                "kind": "md",
+                "status": "interrupted",
+                "error": format!("interrupted by {what}"),
+                "steps": sc.steps,
+                "step": sim.step,
+                "wall_s": wall0 + t0.elapsed().as_secs_f64(),
+            });
+            write_atomic(
+                &dir.join("summary.json"),
+                serde_json::to_string_pretty(&summary)
+                    .unwrap_or_default()
+                    .as_bytes(),
+            )?;
+            return Err(Error::Invalid(format!(
+                "{}: interrupted by {what} at step {} of {}; the checkpoint holds that state: \
+                 continue with `splat run --resume {}`",
+                sc.path.display(),
+                sim.step,
+                sc.steps,
+                dir.display()
+            )));
+        }
         let next = sim.step + 1;
         sim.step_with(next % sc.dump_every == 0 || next == sc.steps);
         if sim.step % sc.thermo_every == 0 || sim.step == sc.steps {
@@ -172,31 +236,7 @@ fn run_scene(
             append(&mut traj, &f)?;
         }
         if sim.step % sc.checkpoint_every == 0 && sim.step < sc.steps {
-            traj.sync_data().map_err(|e| Error::io(&traj_path, e))?;
-            let traj_bytes = traj
-                .stream_position()
-                .map_err(|e| Error::io(&traj_path, e))?;
-            let st = sim.state();
-            Checkpoint {
-                header: Header {
-                    scene_path: sc.path.clone(),
-                    scene_text: sc.text.clone(),
-                    step: st.step,
-                    ago: st.ago,
-                    last_build: st.last_build,
-                    builds: st.builds,
-                    atoms: n,
-                    thermo_csv: csv.clone(),
-                    traj_bytes,
-                    analysis: analysis
-                        .as_ref()
-                        .map(|a| a.save_state())
-                        .unwrap_or(serde_json::Value::Null),
-                    wall_s: wall0 + t0.elapsed().as_secs_f64(),
-                },
-                state: st,
-            }
-            .write(dir)?;
+            save(&sim, &csv, &mut traj, &analysis)?;
         }
         if stop_after.is_some_and(|k| sim.step - first >= k) && sim.step < sc.steps {
             if !quiet {
@@ -226,6 +266,7 @@ fn run_scene(
         "name": sc.name,
         "description": sc.description,
         "kind": "md",
+        "status": "completed",
         "units": "LAMMPS metal (A, ps, eV, g/mol, K, bar)",
         "atoms": n,
         "steps": sc.steps,

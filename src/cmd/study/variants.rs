@@ -220,6 +220,7 @@ impl Runner {
     pub fn run(&self, variants: &[Variant]) -> Result<Vec<RunRecord>> {
         std::fs::create_dir_all(self.out.join("runs"))
             .with_context(|| format!("creating {}", self.out.join("runs").display()))?;
+        crate::cmd::signals::install()?;
         let next = AtomicUsize::new(0);
         let done = AtomicUsize::new(0);
         let records: Mutex<Vec<Option<RunRecord>>> = Mutex::new(vec![None; variants.len()]);
@@ -227,6 +228,9 @@ impl Runner {
         std::thread::scope(|s| {
             for _ in 0..self.jobs.min(n.max(1)) {
                 s.spawn(|| loop {
+                    if crate::cmd::signals::received().is_some() {
+                        break;
+                    }
                     let i = next.fetch_add(1, Ordering::SeqCst);
                     if i >= n {
                         break;
@@ -249,9 +253,22 @@ impl Runner {
                 });
             }
         });
+        let records = records.into_inner().expect("records lock");
+        if let Some(sig) = crate::cmd::signals::received() {
+            let finished = records
+                .iter()
+                .flatten()
+                .filter(|r| r.status != RunStatus::Interrupted && r.status != RunStatus::Error)
+                .count();
+            bail!(
+                "{}: interrupted by {}: {finished} of {n} runs finished, the running ones stopped \
+                 with a checkpoint; the same command continues (finished runs are reused, \
+                 interrupted ones resumed)",
+                self.scene.display(),
+                crate::cmd::signals::name(sig)
+            );
+        }
         Ok(records
-            .into_inner()
-            .expect("records lock")
             .into_iter()
             .map(|r| r.expect("every variant ran"))
             .collect())
@@ -288,7 +305,9 @@ impl Runner {
                 return rec;
             }
         }
-        if let Err(e) = self.launch(&dir, &vf) {
+        // a run of this variant stopped by a signal continues from its checkpoint
+        let resume = self.reuse && interrupted(&dir, &vf);
+        if let Err(e) = self.launch(&dir, &vf, resume) {
             rec.error = Some(format!("{e:#}"));
             return rec;
         }
@@ -310,7 +329,7 @@ impl Runner {
         rec
     }
 
-    fn launch(&self, dir: &Path, vf: &VariantFile) -> Result<()> {
+    fn launch(&self, dir: &Path, vf: &VariantFile, resume: bool) -> Result<()> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         // A summary without a matching variant.json must never be taken for this run's.
         let _ = std::fs::remove_file(dir.join("summary.json"));
@@ -320,19 +339,33 @@ impl Runner {
             .with_context(|| format!("creating {}", dir.join("run.log").display()))?;
         let exe = std::env::current_exe().context("locating the splat executable")?;
         let mut c = Command::new(exe);
-        c.arg("run")
-            .arg(&self.scene)
-            .arg("--out")
-            .arg(dir)
-            .arg("--quiet")
+        if resume {
+            c.arg("run").arg("--resume").arg(dir);
+        } else {
+            c.arg("run").arg(&self.scene).arg("--out").arg(dir);
+            for o in &vf.overrides {
+                c.arg("--set").arg(o);
+            }
+        }
+        c.arg("--quiet")
             .arg("--threads")
             .arg(self.threads.to_string());
-        for o in &vf.overrides {
-            c.arg("--set").arg(o);
-        }
         c.stdout(log.try_clone()?).stderr(log).stdin(Stdio::null());
-        c.status().context("starting splat run")?;
-        Ok(())
+        // its own process group: a Ctrl-C at the terminal reaches the study, which forwards one
+        // SIGTERM (a second signal would end the child before its checkpoint)
+        std::os::unix::process::CommandExt::process_group(&mut c, 0);
+        let mut child = c.spawn().context("starting splat run")?;
+        let mut forwarded = false;
+        loop {
+            if child.try_wait().context("waiting for splat run")?.is_some() {
+                return Ok(());
+            }
+            if !forwarded && crate::cmd::signals::received().is_some() {
+                crate::cmd::signals::terminate(child.id());
+                forwarded = true;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
     }
 }
 
@@ -343,7 +376,25 @@ fn finished(dir: &Path, vf: &VariantFile) -> Option<Summary> {
     if old.scene_text != vf.scene_text || old.overrides != vf.overrides {
         return None;
     }
-    read_summary(dir).ok().flatten()
+    // an interrupted run is not finished: it is resumed from its checkpoint
+    read_summary(dir)
+        .ok()
+        .flatten()
+        .filter(|s| s.status != RunStatus::Interrupted)
+}
+
+/// Whether `dir` holds a run of the same scene text and overrides that a signal interrupted
+/// (status `interrupted`, with its checkpoint).
+fn interrupted(dir: &Path, vf: &VariantFile) -> bool {
+    let same = std::fs::read_to_string(dir.join("variant.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<VariantFile>(&t).ok())
+        .is_some_and(|old| old.scene_text == vf.scene_text && old.overrides == vf.overrides);
+    same && dir.join("checkpoint.h5").exists()
+        && read_summary(dir)
+            .ok()
+            .flatten()
+            .is_some_and(|s| s.status == RunStatus::Interrupted)
 }
 
 /// The run's `summary.json`; None when there is none, an error when it does not read.
