@@ -64,6 +64,13 @@ fn with_subcommands<S: clap::Subcommand>(what: &str) -> String {
 }
 
 fn main() {
+    // A closed stdout (`splat ... | head`) ends the process quietly, as it does any Unix tool,
+    // instead of a panic at the next print: restore the default action of SIGPIPE, which the Rust
+    // runtime sets to ignore. Files are always complete before their summary is printed.
+    // SAFETY: signal(2) with SIG_DFL, before any other thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(a) => cmd::run::main(a),

@@ -178,3 +178,37 @@ fn scene_text_with_a_newline_stays_inside_the_deck_comment() {
     assert_eq!(deck.lines().filter(|l| l.starts_with("run ")).count(), 1);
     assert!(deck.contains("x shell touch pwned run 0"), "{deck}");
 }
+
+/// A closed stdout (`splat ... | head`) ends the process quietly, as SIGPIPE ends any Unix tool,
+/// and never with a panic and backtrace.
+#[test]
+fn a_closed_stdout_ends_the_command_without_a_panic() {
+    use std::os::unix::process::ExitStatusExt;
+    let d = scratch("pipe");
+    let out = d.join("c.xyz");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_splat"))
+        .args([
+            "md",
+            "build",
+            "--a",
+            "3.615",
+            "--species",
+            "Cu:63.55:1",
+            "--output",
+        ])
+        .arg(&out)
+        .env("RUST_BACKTRACE", "1")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        o.status.success() || o.status.signal() == Some(13),
+        "{:?}: {err}",
+        o.status
+    );
+}
