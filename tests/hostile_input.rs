@@ -212,3 +212,42 @@ fn a_closed_stdout_ends_the_command_without_a_panic() {
         o.status
     );
 }
+
+/// Names of bodies, tools, materials and probes become CSV columns, JSON keys and figure titles:
+/// one with a comma, a newline, a quote, a slash or `..` is refused before anything is written.
+#[test]
+fn names_that_would_break_the_outputs_are_refused() {
+    let d = scratch("names");
+    let out = d.join("run");
+    let base = r#"
+name = "tiny"
+[solver]
+spacing = "1 um"
+end_time = "1 ns"
+symmetry = ["x", "y"]
+[body.particle]
+shape = { sphere = { center = ["0 um", "0 um", "4 um"], radius = "4 um" } }
+material = "ofhc-cu"
+velocity = ["0 m/s", "0 m/s", "-500 m/s"]
+[body.substrate]
+shape = { box = { min = ["0 um", "0 um", "-6 um"], max = ["8 um", "8 um", "0 um"] } }
+material = "ofhc-cu"
+"#;
+    for bad in ["../../evil", "a,b", "new\\nline", "quo\\\"te", ""] {
+        let text = base.replace("[body.particle]", &format!("[body.\"{bad}\"]"));
+        let scene = d.join("s.toml");
+        std::fs::write(&scene, text).unwrap();
+        let line = refused(
+            &[
+                "run",
+                scene.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "--quiet",
+            ],
+            &["s.toml", "body name must be"],
+            &out,
+        );
+        assert!(line.starts_with("error: "), "{line}");
+    }
+}

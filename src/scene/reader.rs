@@ -15,10 +15,20 @@ pub struct SceneError {
 
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // the message is one line whatever the file holds: control characters of a file name,
+        // a key or a value are shown escaped
+        let one_line = |s: &str| -> String {
+            if s.chars().any(char::is_control) {
+                s.chars().flat_map(char::escape_default).collect()
+            } else {
+                s.to_string()
+            }
+        };
+        let (file, message) = (one_line(&self.file), one_line(&self.message));
         if self.key.is_empty() {
-            write!(f, "{}: {}", self.file, self.message)
+            write!(f, "{file}: {message}")
         } else {
-            write!(f, "{}: {}: {}", self.file, self.key, self.message)
+            write!(f, "{file}: {}: {message}", one_line(&self.key))
         }
     }
 }
@@ -76,6 +86,29 @@ impl<'a> Table<'a> {
     }
 
     /// An error at `key` of this table.
+    /// Check the name `key` of a `[what.NAME]` table (a body, tool, material or probe): 1 to 64
+    /// letters, digits, '-' or '_'. Names become CSV columns, figure titles and JSON keys, so a
+    /// comma, quote, newline, '/' or '..' in one would break those files or point outside the run
+    /// folder.
+    pub fn name_key(&self, key: &str, what: &str) -> Res<()> {
+        let ok = !key.is_empty()
+            && key.len() <= 64
+            && key
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_".contains(c));
+        if ok {
+            Ok(())
+        } else {
+            Err(self.err(
+                key,
+                format!(
+                    "a {what} name must be 1 to 64 letters, digits, '-' or '_' (it names columns \
+                     and keys of the outputs)"
+                ),
+            ))
+        }
+    }
+
     pub fn err(&self, key: &str, message: impl Into<String>) -> SceneError {
         SceneError {
             file: self.file.to_string(),

@@ -266,6 +266,20 @@ pub fn load_text(path: &Path, text: &str) -> Result<Scene> {
     let mut bodies = Vec::new();
     for (k, (name, b)) in sf.body.iter().enumerate() {
         let key = format!("body.{name}");
+        let ok = !name.is_empty()
+            && name.len() <= 64
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_".contains(c));
+        if !ok {
+            return Err(Error::file(
+                path,
+                format!(
+                    "{key:?}: a body name must be 1 to 64 letters, digits, '-' or '_' (it names \
+                     columns and keys of the outputs)"
+                ),
+            ));
+        }
         let e = eam.element_index(&b.element).ok_or_else(|| {
             Error::file(
                 path,

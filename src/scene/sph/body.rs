@@ -52,6 +52,7 @@ pub(super) fn read_bodies(
         let toml::Value::Table(tt) = v else {
             return Err(bt.err(key, "expected a table describing a body"));
         };
+        bt.name_key(key, "body")?;
         let b = Table {
             file: root.file,
             path: bt.key_path(key),

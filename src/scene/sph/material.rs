@@ -42,6 +42,7 @@ impl MaterialSet {
                 let toml::Value::Table(tt) = v else {
                     return Err(mt.err(key, "expected a table describing a material"));
                 };
+                mt.name_key(key, "material")?;
                 let m = Table {
                     file: root.file,
                     path: mt.key_path(key),

@@ -37,16 +37,7 @@ pub fn read(root: &Table, dim: usize, bodies: &[String]) -> Res<Vec<ProbeEntry>>
         let toml::Value::Table(tt) = v else {
             return Err(pt.err(key, "expected a table describing a probe ([probe.NAME])"));
         };
-        if key.is_empty()
-            || !key
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || "-_".contains(c))
-        {
-            return Err(pt.err(
-                key,
-                "a probe name must be letters, digits, '-' or '_' (it is a column value in probes.csv)",
-            ));
-        }
+        pt.name_key(key, "probe")?;
         let p = Table {
             file: pt.file,
             path: pt.key_path(key),

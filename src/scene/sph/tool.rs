@@ -25,6 +25,7 @@ pub(super) fn read_tools(root: &Table, dim: usize, config: &SolverConfig) -> Res
             let toml::Value::Table(inner) = v else {
                 return Err(tt.err(key, "expected a table describing a rigid tool"));
             };
+            tt.name_key(key, "tool")?;
             let t = Table {
                 file: root.file,
                 path: tt.key_path(key),
