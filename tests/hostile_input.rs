@@ -251,3 +251,64 @@ material = "ofhc-cu"
         assert!(line.starts_with("error: "), "{line}");
     }
 }
+
+/// Negative MD times, skins, radii, lattice constants and absolute temperatures are refused with
+/// the key, not run.
+#[test]
+fn md_values_of_the_wrong_sign_are_refused_with_the_key() {
+    let d = scratch("md-sign");
+    let out = d.join("run");
+    let base = r#"
+name = "m"
+kind = "md"
+potential = "Al_mm.eam.fs"
+seed = 5
+[run]
+timestep = "1 fs"
+duration = "0.1 ps"
+skin = "1 A"
+[box]
+min = ["0 A", "0 A", "-5 A"]
+max = ["16.18108 A", "16.18108 A", "30 A"]
+pbc = [true, true, false]
+[body.substrate]
+element = "Al"
+lattice = "fcc"
+a = "4.04527 A"
+shape = { block = { min = ["0 A", "0 A", "0 A"], max = ["16.18108 A", "16.18108 A", "12.1 A"] } }
+temperature = "300 K"
+"#;
+    for (from, to, key) in [
+        (
+            "duration = \"0.1 ps\"",
+            "duration = \"-0.1 ps\"",
+            "run.duration",
+        ),
+        ("timestep = \"1 fs\"", "timestep = \"0 fs\"", "run.timestep"),
+        ("skin = \"1 A\"", "skin = \"-1 A\"", "run.skin"),
+        (
+            "a = \"4.04527 A\"",
+            "a = \"-4.04527 A\"",
+            "body.substrate.a",
+        ),
+        (
+            "temperature = \"300 K\"",
+            "temperature = \"-300 K\"",
+            "body.substrate.temperature",
+        ),
+    ] {
+        let scene = d.join("m.toml");
+        std::fs::write(&scene, base.replace(from, to)).unwrap();
+        refused(
+            &[
+                "run",
+                scene.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "--quiet",
+            ],
+            &["m.toml", key, "expected"],
+            &out,
+        );
+    }
+}

@@ -129,7 +129,40 @@ enum Dim {
 }
 
 /// Parse "value unit" into metal units (Å, ps, Å/ps, K); `key` names the key path in errors.
+/// Every time of a scene (time step, duration, damping, τ) must be positive and every
+/// temperature (absolute) not negative; lengths and velocities may have either sign.
 fn quantity(file: &Path, key: &str, s: &str, dim: Dim) -> Result<f64> {
+    let v = signed_quantity(file, key, s, dim)?;
+    let sign_err = |what: &str| {
+        Err(Error::file(
+            file,
+            format!("{key}: expected {what}, found \"{s}\""),
+        ))
+    };
+    match dim {
+        Dim::Time if v <= 0.0 => sign_err("a positive time"),
+        Dim::Temperature if v < 0.0 => sign_err("an absolute temperature (not negative)"),
+        _ => Ok(v),
+    }
+}
+
+/// A length that must be positive (`lattice a`, a radius) or, with `zero_ok`, not negative.
+fn positive_length(file: &Path, key: &str, s: &str, zero_ok: bool) -> Result<f64> {
+    let v = quantity(file, key, s, Dim::Length)?;
+    if v > 0.0 || (zero_ok && v == 0.0) {
+        Ok(v)
+    } else {
+        Err(Error::file(
+            file,
+            format!(
+                "{key}: expected a {} length, found \"{s}\"",
+                if zero_ok { "non-negative" } else { "positive" }
+            ),
+        ))
+    }
+}
+
+fn signed_quantity(file: &Path, key: &str, s: &str, dim: Dim) -> Result<f64> {
     let (expect, example, kind) = match dim {
         Dim::Length => ("a length", "3.615 A", Kind::Length),
         Dim::Time => ("a time", "1 fs", Kind::Time),
@@ -249,7 +282,7 @@ pub fn load_text(path: &Path, text: &str) -> Result<Scene> {
         }
     };
     let skin = match &sf.run.skin {
-        Some(s) => quantity(path, "run.skin", s, Dim::Length)?,
+        Some(s) => positive_length(path, "run.skin", s, true)?,
         None => 1.0,
     };
     let lo = vec3(path, "box.min", &sf.bbox.min, Dim::Length)?;
@@ -302,7 +335,7 @@ pub fn load_text(path: &Path, text: &str) -> Result<Scene> {
         if let (Structure::Hcp { .. }, Some(c)) = (st, b.c_over_a) {
             st = Structure::Hcp { c_over_a: c };
         }
-        let a = quantity(path, &format!("{key}.a"), &b.a, Dim::Length)?;
+        let a = positive_length(path, &format!("{key}.a"), &b.a, false)?;
         let lat = Lattice::oriented(st, a, b.orient.unwrap_or([[1, 0, 0], [0, 1, 0], [0, 0, 1]]))
             .map_err(|err| Error::file(path, format!("{key}.orient: {err}")))?;
         let pts = match &b.shape {
@@ -318,12 +351,8 @@ pub fn load_text(path: &Path, text: &str) -> Result<Scene> {
                     center,
                     Dim::Length,
                 )?;
-                let r = quantity(
-                    path,
-                    &format!("{key}.shape.sphere.radius"),
-                    radius,
-                    Dim::Length,
-                )?;
+                let r =
+                    positive_length(path, &format!("{key}.shape.sphere.radius"), radius, false)?;
                 lat.sphere(c, r)
             }
         };
