@@ -312,3 +312,38 @@ temperature = "300 K"
         );
     }
 }
+
+/// A convergence study of a quantity no summary has is refused with the nearest known key, before
+/// any run (it would otherwise recommend a setting judged on nothing).
+#[test]
+fn a_convergence_study_of_an_unknown_quantity_is_refused() {
+    let d = scratch("conv");
+    let out = d.join("cv");
+    let scene = root().join("cases/default.toml");
+    refused(
+        &[
+            "convergence",
+            scene.to_str().unwrap(),
+            "--spacing",
+            "2 um,1.5 um",
+            "--quantity",
+            "particle.max_plastic_strian",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &["--quantity", "did you mean `particle.max_plastic_strain`"],
+        &out,
+    );
+    let o = splat(&[
+        "convergence",
+        scene.to_str().unwrap(),
+        "--spacing",
+        "2 um,1.5 um",
+        "--tolerance=-0.05",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("between 0 and 1"));
+    assert!(!out.exists());
+}

@@ -485,6 +485,14 @@ impl BodySummary {
         }
     }
 
+    /// Every key [`Self::field`] reads: the [`BODY_KEYS`] and `jetting.` + the [`JETTING_KEYS`].
+    pub fn keys() -> impl Iterator<Item = String> {
+        BODY_KEYS
+            .iter()
+            .map(|(n, _)| n.to_string())
+            .chain(JETTING_KEYS.iter().map(|(n, _)| format!("jetting.{n}")))
+    }
+
     /// The number at `key` (see [`Self::field`]; None for text).
     pub fn number(&self, key: &str) -> Option<f64> {
         self.field(key)?.as_f64()

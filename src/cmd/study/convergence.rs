@@ -54,8 +54,9 @@ pub struct Args {
     /// A quantity BODY.KEY from the body's summary (repeatable; default: see the module doc).
     #[arg(long = "quantity", value_name = "BODY.KEY")]
     pub quantity: Vec<String>,
-    /// Largest error (max over the converging quantities) of a recommendable setting.
-    #[arg(long, default_value_t = 0.05)]
+    /// Largest error (max over the converging quantities) of a recommendable setting, a
+    /// fraction in (0, 1).
+    #[arg(long, default_value_t = 0.05, value_parser = fraction)]
     pub tolerance: f64,
     /// Extra KEY=VALUE override applied to every run (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -67,14 +68,28 @@ pub struct Args {
     pub runner: RunnerArgs,
 }
 
-/// The summary value of `key` of a body, with the Taylor-bar aliases.
-fn quantity(body: &BodySummary, key: &str) -> Option<f64> {
-    let k = match key {
+/// A `--tolerance` value: a relative error strictly between 0 and 1.
+fn fraction(s: &str) -> std::result::Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v > 0.0 && v < 1.0 => Ok(v),
+        _ => Err(format!(
+            "expected a relative error between 0 and 1 (e.g. 0.05), got {s}"
+        )),
+    }
+}
+
+/// The summary key of a quantity key: the Taylor-bar aliases resolved.
+fn summary_key(key: &str) -> &str {
+    match key {
         "final_length_m" => "splat_height_m",
         "final_radius_m" => "max_radius_m",
         k => k,
-    };
-    body.number(k)
+    }
+}
+
+/// The summary value of `key` of a body, with the Taylor-bar aliases.
+fn quantity(body: &BodySummary, key: &str) -> Option<f64> {
+    body.number(summary_key(key))
 }
 
 /// The (body, key) quantities of the study: `--quantity BODY.KEY`, else the defaults of the
@@ -111,6 +126,16 @@ fn quantities(
             .ok_or_else(|| anyhow!("--quantity {s}: expected BODY.KEY"))?;
         if !moving.iter().chain(rest).any(|m| m == b) {
             bail!("--quantity {s}: no body `{b}` in {label}");
+        }
+        let known: Vec<String> = BodySummary::keys()
+            .chain(["final_length_m".into(), "final_radius_m".into()])
+            .collect();
+        if !known.iter().any(|x| x == summary_key(k)) {
+            let near = known
+                .iter()
+                .min_by_key(|x| strsim::levenshtein(k, x))
+                .map_or(String::new(), |x| format!(" (did you mean `{b}.{x}`?)"));
+            bail!("--quantity {s}: `{k}` is not a number of a body's summary{near}");
         }
         q.push((b.to_string(), k.to_string()));
     }
