@@ -347,3 +347,88 @@ fn a_convergence_study_of_an_unknown_quantity_is_refused() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("between 0 and 1"));
     assert!(!out.exists());
 }
+
+/// Sizes taken from the input are estimated before anything is allocated: an SPH spacing of
+/// 20 nm on the default impact (billions of particles) and an MD lattice constant of 0.01 Å are
+/// refused with the estimate and the key; a file header asking for 1e14 atoms or 1e15 potential
+/// values fails at the end of the file, not in the allocator.
+#[test]
+fn sizes_from_the_input_are_refused_or_bounded_before_they_are_allocated() {
+    let d = scratch("sizes");
+    let out = d.join("run");
+    let o = out.to_str().unwrap();
+    let scene = root().join("cases/default.toml");
+    refused(
+        &[
+            "run",
+            scene.to_str().unwrap(),
+            "--set",
+            "solver.spacing=\"20 nm\"",
+            "--out",
+            o,
+            "--quiet",
+        ],
+        &[
+            "solver.spacing",
+            "particles",
+            "expected a spacing of at least",
+        ],
+        &out,
+    );
+    let md = std::fs::read_to_string(root().join("cases/md_al_sphere_impact_fast.toml"))
+        .unwrap()
+        .replace("a = \"4.04527 A\"", "a = \"0.01 A\"");
+    let md_scene = d.join("md.toml");
+    std::fs::write(&md_scene, md).unwrap();
+    refused(
+        &["run", md_scene.to_str().unwrap(), "--out", o, "--quiet"],
+        &["md.toml", "atoms", "expected at most"],
+        &out,
+    );
+    let xyz = d.join("big.xyz");
+    std::fs::write(
+        &xyz,
+        "100000000000000\nProperties=species:S:1:pos:R:3\nCu 0 0 0\n",
+    )
+    .unwrap();
+    let pot = "/usr/share/lammps/potentials/Cu_u3.eam";
+    let e = refused(
+        &[
+            "md",
+            "eval",
+            "--potential",
+            pot,
+            "--output",
+            o,
+            xyz.to_str().unwrap(),
+        ],
+        &["big.xyz", "file ends"],
+        &out,
+    );
+    assert!(e.contains("100000000000000"), "{e}");
+    let setfl = d.join("huge.eam.alloy");
+    std::fs::write(
+        &setfl,
+        "c1\nc2\nc3\n1 Cu\n1000000000000000 0.01 10 0.1 5.0\n29 63.55 3.615 fcc\n1 2 3\n",
+    )
+    .unwrap();
+    let cfg = d.join("c.xyz");
+    std::fs::write(
+        &cfg,
+        "1\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=species:S:1:pos:R:3 pbc=\"T T T\"\nCu 0 0 0\n",
+    )
+    .unwrap();
+    refused(
+        &[
+            "md",
+            "eval",
+            "--potential",
+            setfl.to_str().unwrap(),
+            "--output",
+            o,
+            cfg.to_str().unwrap(),
+        ],
+        &["huge.eam.alloy", "file ends"],
+        &out,
+    );
+}

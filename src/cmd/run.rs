@@ -422,14 +422,15 @@ fn run_sph(
     resume: Option<Checkpoint>,
     a: &Args,
 ) -> Result<()> {
-    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     // The scene as written becomes the scene that runs (`[scaling]`; stated in the echo below and
     // in summary.json).
     let (sc, scaling) = crate::scene::sph::apply_scaling(sc);
     let names = sc.body_names();
     // The impacting bodies and their axes, from the configuration at t = 0 (rebuilt from the
-    // scene when resuming).
+    // scene when resuming). Building the particles checks the run's size, so a scene too large
+    // for this machine is refused before its folder exists.
     let impact = ImpactDiagnostics::new(&sc.build_particles(&scene_file)?, &sc.config, &names);
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let resumed = resume.is_some();
     let (mut sim, rs, fields, ts) = start(&sc, &scene_file, &dir, resume, &names, &impact)?;
     let wall0 = rs.wall_seconds;

@@ -8,6 +8,7 @@ pub mod md;
 pub mod potential;
 pub mod reader;
 pub mod shape;
+pub mod size;
 pub mod sph;
 pub mod units;
 

@@ -251,10 +251,19 @@ fn read_frame(path: &Path, lines: &mut Lines) -> Result<Option<Frame>> {
     let mut data: Vec<Values> = cols
         .iter()
         .map(|(_, t, c)| match t {
-            'R' => Values::Real(Vec::with_capacity(n * c)),
-            'I' => Values::Int(Vec::with_capacity(n * c)),
-            'L' => Values::Bool(Vec::with_capacity(n * c)),
-            _ => Values::Str(Vec::with_capacity(n * c)),
+            // the header's count sizes nothing until that many lines are read
+            'R' => Values::Real(Vec::with_capacity(
+                n.saturating_mul(*c).min(super::PREALLOCATE_MAX),
+            )),
+            'I' => Values::Int(Vec::with_capacity(
+                n.saturating_mul(*c).min(super::PREALLOCATE_MAX),
+            )),
+            'L' => Values::Bool(Vec::with_capacity(
+                n.saturating_mul(*c).min(super::PREALLOCATE_MAX),
+            )),
+            _ => Values::Str(Vec::with_capacity(
+                n.saturating_mul(*c).min(super::PREALLOCATE_MAX),
+            )),
         })
         .collect();
     for a in 0..n {

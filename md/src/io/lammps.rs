@@ -253,7 +253,7 @@ pub fn read_dump(path: &Path) -> Result<Vec<DumpFrame>> {
             .split_whitespace()
             .map(str::to_string)
             .collect();
-        let mut rows = Vec::with_capacity(n);
+        let mut rows = Vec::with_capacity(n.min(super::PREALLOCATE_MAX));
         for k in 0..n {
             let l = get(i + 9 + k, "an atom line")?;
             let r: Vec<f64> = l

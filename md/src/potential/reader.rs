@@ -80,7 +80,10 @@ impl Reader {
 
     /// Read `n` numbers spread over the following lines (see the module doc).
     pub fn values(&mut self, n: usize, what: &str) -> Result<Vec<f64>> {
-        let mut out = Vec::with_capacity(n);
+        // a count from the file's header is not trusted for the allocation: the vector grows
+        // with the values actually read, so a header asking for 1e15 values fails at the end of
+        // the file, not in the allocator
+        let mut out = Vec::with_capacity(n.min(crate::io::PREALLOCATE_MAX));
         while out.len() < n {
             let have = out.len();
             let (ln, l) = self.line(&format!("{n} values of {what}, got {have}"))?;

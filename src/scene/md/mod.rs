@@ -128,6 +128,10 @@ enum Dim {
     Temperature,
 }
 
+/// Most rows of `thermo.csv` and frames of the trajectory a run may write.
+pub const MAX_THERMO_ROWS: u64 = 1_000_000;
+pub const MAX_DUMP_FRAMES: u64 = 10_000;
+
 /// Parse "value unit" into metal units (Å, ps, Å/ps, K); `key` names the key path in errors.
 /// Every time of a scene (time step, duration, damping, τ) must be positive and every
 /// temperature (absolute) not negative; lengths and velocities may have either sign.
@@ -297,6 +301,7 @@ pub fn load_text(path: &Path, text: &str) -> Result<Scene> {
         ..Default::default()
     };
     let mut bodies = Vec::new();
+    let mut planned_atoms = 0.0;
     for (k, (name, b)) in sf.body.iter().enumerate() {
         let key = format!("body.{name}");
         let ok = !name.is_empty()
@@ -338,6 +343,37 @@ pub fn load_text(path: &Path, text: &str) -> Result<Scene> {
         let a = positive_length(path, &format!("{key}.a"), &b.a, false)?;
         let lat = Lattice::oriented(st, a, b.orient.unwrap_or([[1, 0, 0], [0, 1, 0], [0, 0, 1]]))
             .map_err(|err| Error::file(path, format!("{key}.orient: {err}")))?;
+        // the atoms this body adds, before they are made (`scene::size`): its volume at the
+        // close-packed density √2/d_nn³, the most any lattice holds
+        let density = 2f64.sqrt() / st.nearest(a).powi(3);
+        let volume = match &b.shape {
+            ShapeSec::Block { min, max } => {
+                let bl = vec3(path, &format!("{key}.shape.block.min"), min, Dim::Length)?;
+                let bh = vec3(path, &format!("{key}.shape.block.max"), max, Dim::Length)?;
+                (0..3).map(|d| (bh[d] - bl[d]).max(0.0)).product::<f64>()
+            }
+            ShapeSec::Sphere { radius, .. } => {
+                let r =
+                    positive_length(path, &format!("{key}.shape.sphere.radius"), radius, false)?;
+                4.0 / 3.0 * std::f64::consts::PI * r.powi(3)
+            }
+        };
+        planned_atoms += volume * density;
+        let max_atoms = crate::scene::size::max_items(crate::scene::size::MD_BYTES_PER_ATOM);
+        if planned_atoms.is_nan() || planned_atoms > max_atoms {
+            return Err(Error::file(
+                path,
+                format!(
+                    "{key}: the bodies up to this one hold about {planned_atoms:.3e} atoms ({}), \
+                     over the {} this machine has free: expected at most {max_atoms:.3e} atoms \
+                     (a smaller body or a lattice constant near the element's, here {a} Å)",
+                    crate::scene::size::bytes(
+                        planned_atoms * crate::scene::size::MD_BYTES_PER_ATOM
+                    ),
+                    crate::scene::size::bytes(crate::scene::size::available_bytes())
+                ),
+            ));
+        }
         let pts = match &b.shape {
             ShapeSec::Block { min, max } => {
                 let bl = vec3(path, &format!("{key}.shape.block.min"), min, Dim::Length)?;
@@ -490,6 +526,41 @@ pub fn load_text(path: &Path, text: &str) -> Result<Scene> {
         }
         None => (None, false),
     };
+    // the outputs' size: rows of thermo.csv and frames of the trajectory
+    let thermo_every = sf.run.thermo_every;
+    let dump_every = sf.run.dump_every.unwrap_or(steps.max(1));
+    for (key, every, max, what) in [
+        (
+            "run.thermo_every",
+            thermo_every,
+            MAX_THERMO_ROWS,
+            "thermo rows",
+        ),
+        (
+            "run.dump_every",
+            dump_every,
+            MAX_DUMP_FRAMES,
+            "trajectory frames",
+        ),
+    ] {
+        if every == 0 {
+            return Err(Error::file(
+                path,
+                format!("{key}: expected a positive number of steps"),
+            ));
+        }
+        if steps / every > max {
+            return Err(Error::file(
+                path,
+                format!(
+                    "{key}: {every} over {steps} steps would write {} {what}; expected at most \
+                     {max} (every {} steps or more)",
+                    steps / every,
+                    steps.div_ceil(max)
+                ),
+            ));
+        }
+    }
     Ok(Scene {
         name: sf.name,
         description: sf.description,
@@ -498,8 +569,8 @@ pub fn load_text(path: &Path, text: &str) -> Result<Scene> {
         fixes,
         dt,
         steps,
-        thermo_every: sf.run.thermo_every.max(1),
-        dump_every: sf.run.dump_every.unwrap_or(steps.max(1)).max(1),
+        thermo_every,
+        dump_every,
         nset: NeighborSettings {
             skin,
             every: 1,

@@ -40,6 +40,7 @@ pub use output::OutputSpec;
 pub use process::{apply_scaling, ProcessScaling, ProcessSpec};
 
 use super::reader::{Res, SceneError, Table};
+use super::size;
 use nalgebra::Vector3;
 use sph::{Material, Particles, SolverConfig};
 
@@ -190,6 +191,32 @@ impl SphScene {
             .iter()
             .map(|s| s.axis.index())
             .collect();
+        // the run's size before anything is allocated (`scene::size`)
+        let est: Vec<f64> = self
+            .bodies
+            .iter()
+            .map(|b| {
+                let (lo, hi) = b.shape.bounds();
+                size::lattice_points([hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]], dx, d)
+            })
+            .collect();
+        let total: f64 = est.iter().sum();
+        let max = size::max_items(size::SPH_BYTES_PER_PARTICLE);
+        if total.is_nan() || total > max {
+            let dx_min = dx * (total / max).powf(1.0 / d as f64);
+            return Err(SceneError {
+                file: file.to_string(),
+                key: "solver.spacing".into(),
+                message: format!(
+                    "{dx:.4e} m gives up to {total:.3e} particles (the bodies' bounding boxes at \
+                     this spacing), {} at {} KB each, over the {} this machine has free: expected \
+                     a spacing of at least {dx_min:.3e} m",
+                    size::bytes(total * size::SPH_BYTES_PER_PARTICLE),
+                    size::SPH_BYTES_PER_PARTICLE / 1024.0,
+                    size::bytes(size::available_bytes())
+                ),
+            });
+        }
         let mut p = Particles::new();
         let vert = self.vertical();
         for (bi, b) in self.bodies.iter().enumerate() {
