@@ -432,3 +432,41 @@ fn sizes_from_the_input_are_refused_or_bounded_before_they_are_allocated() {
         &out,
     );
 }
+
+/// SPH bodies that overlap are refused with both names, before anything runs.
+#[test]
+fn overlapping_bodies_are_refused() {
+    let d = scratch("overlap");
+    let out = d.join("run");
+    let text = r#"
+name = "tiny"
+[solver]
+spacing = "1 um"
+end_time = "1 ns"
+symmetry = ["x", "y"]
+[body.particle]
+shape = { sphere = { center = ["0 um", "0 um", "2 um"], radius = "4 um" } }
+material = "ofhc-cu"
+velocity = ["0 m/s", "0 m/s", "-500 m/s"]
+[body.substrate]
+shape = { box = { min = ["0 um", "0 um", "-6 um"], max = ["8 um", "8 um", "0 um"] } }
+material = "ofhc-cu"
+"#;
+    let scene = d.join("s.toml");
+    std::fs::write(&scene, text).unwrap();
+    refused(
+        &[
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ],
+        &[
+            "s.toml",
+            "overlaps body",
+            "expected bodies that at most touch",
+        ],
+        &out,
+    );
+}

@@ -257,7 +257,47 @@ impl SphScene {
                 );
             }
         }
+        self.check_no_overlap(file, &p)?;
         Ok(p)
+    }
+
+    /// Refuse bodies whose particles overlap: two particles of different bodies closer than half
+    /// a spacing (bodies that touch sit a spacing apart), which the contact would meet with a
+    /// penetration it was never meant to resolve.
+    fn check_no_overlap(&self, file: &str, p: &Particles) -> Res<()> {
+        let dx = self.config.dx;
+        let mut grid = sph::neighbour::CellGrid::default();
+        grid.build(&p.x, dx, self.config.dim);
+        let r2 = 0.25 * dx * dx;
+        for i in 0..p.len() {
+            let mut other = None;
+            grid.for_each_within(&p.x[i], r2, |j, d2| {
+                if p.body[j] != p.body[i] && d2 < r2 && other.is_none() {
+                    other = Some(j);
+                }
+            });
+            if let Some(j) = other {
+                let (a, b) = (
+                    &self.bodies[p.body[i] as usize],
+                    &self.bodies[p.body[j] as usize],
+                );
+                let x = p.x[i];
+                return Err(SceneError {
+                    file: file.to_string(),
+                    key: format!("body.{}.shape", b.name),
+                    message: format!(
+                        "overlaps body {} (particles {:.3e} m apart near ({:.4e}, {:.4e}, \
+                         {:.4e}) m): expected bodies that at most touch",
+                        a.name,
+                        (p.x[j] - x).norm(),
+                        x.x,
+                        x.y,
+                        x.z
+                    ),
+                });
+            }
+        }
+        Ok(())
     }
 }
 
