@@ -470,3 +470,84 @@ material = "ofhc-cu"
         &out,
     );
 }
+
+/// extxyz frames that say one thing and hold another are refused at the line: more atom lines
+/// than the count, a non-finite coordinate, no atom; two atoms at one point are refused by name
+/// before an energy is computed (it would be infinite), in `md eval` and in an MD scene whose
+/// bodies overlap.
+#[test]
+fn inconsistent_configurations_are_refused_at_the_line_or_by_atom() {
+    let d = scratch("xyz");
+    let out = d.join("o.xyz");
+    let o = out.to_str().unwrap();
+    let pot = "/usr/share/lammps/potentials/Cu_u3.eam";
+    let l = "Lattice=\"10 0 0 0 10 0 0 0 10\" Properties=species:S:1:pos:R:3 pbc=\"T T T\"";
+    for (name, text, needles) in [
+        (
+            "fewer",
+            format!("1\n{l}\nCu 0 0 0\nCu 1 1 1\n"),
+            vec!["fewer.xyz:4", "declares 1 atoms"],
+        ),
+        (
+            "nan",
+            format!("2\n{l}\nCu nan 0 0\nCu 1 1 1\n"),
+            vec!["nan.xyz:3", "finite"],
+        ),
+        (
+            "inf",
+            format!("2\n{l}\nCu 0 inf 0\nCu 1 1 1\n"),
+            vec!["inf.xyz:3", "finite"],
+        ),
+        (
+            "zero",
+            format!("0\n{l}\n"),
+            vec!["zero.xyz:1", "at least one atom"],
+        ),
+        (
+            "dup",
+            format!("2\n{l}\nCu 1 1 1\nCu 1 1 1\n"),
+            vec!["dup.xyz", "atoms 1 and 2"],
+        ),
+    ] {
+        let f = d.join(format!("{name}.xyz"));
+        std::fs::write(&f, text).unwrap();
+        refused(
+            &[
+                "md",
+                "eval",
+                "--potential",
+                pot,
+                "--output",
+                o,
+                f.to_str().unwrap(),
+            ],
+            &needles,
+            &out,
+        );
+    }
+    let md = std::fs::read_to_string(root().join("cases/md_al_sphere_impact_fast.toml")).unwrap();
+    // the sphere's centre moved into the substrate: its lattice sites coincide with the block's
+    let moved = md.replace(
+        "center = [\"24.27162 A\", \"24.27162 A\", \"52.0 A\"]",
+        "center = [\"24.27162 A\", \"24.27162 A\", \"20.0 A\"]",
+    );
+    assert_ne!(
+        moved, md,
+        "the case's sphere centre moved: update this test"
+    );
+    let md = moved;
+    let scene = d.join("overlap.toml");
+    std::fs::write(&scene, md).unwrap();
+    let run = d.join("run");
+    refused(
+        &[
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            run.to_str().unwrap(),
+            "--quiet",
+        ],
+        &["apart", "overlapping bodies"],
+        &run,
+    );
+}

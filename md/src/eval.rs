@@ -17,7 +17,26 @@ pub fn evaluate(sys: &mut System, eam: &Eam) -> Result<EvalOut> {
     let mut pot = EamForce::new(eam.clone(), &sys.species)?;
     let mut nl = NeighborList::default();
     nl.build(sys, eam.cut, 0);
+    check_no_overlap(&nl, sys.len())?;
     Ok(pot.compute(sys, &nl))
+}
+
+/// Closest two atoms may be (Å) in a configuration given to splat: an EAM pair term diverges as
+/// r → 0, and no solid or impact brings two nuclei this close.
+pub const MIN_PAIR_DISTANCE: f64 = 0.5;
+
+/// Refuse a configuration with two atoms closer than [`MIN_PAIR_DISTANCE`] (two atoms at one
+/// point, overlapping bodies), naming them (1-based, as in the file).
+pub fn check_no_overlap(nl: &NeighborList, n: usize) -> Result<()> {
+    match nl.closest_pair(n) {
+        Some((i, j, r)) if r < MIN_PAIR_DISTANCE => Err(crate::error::Error::Invalid(format!(
+            "atoms {} and {} are {r:.3e} Å apart: expected at least {MIN_PAIR_DISTANCE} Å (two \
+             atoms at one point, or overlapping bodies?)",
+            i + 1,
+            j + 1
+        ))),
+        _ => Ok(()),
+    }
 }
 
 /// An extxyz frame of `sys` carrying `forces:R:3` (eV/Å), `energies:R:1` (eV) and, in the comment

@@ -86,6 +86,35 @@ impl NeighborList {
         &self.neigh[self.offsets[i]..self.offsets[i + 1]]
     }
 
+    /// The closest pair of the list among `n` local atoms: (local atom, owner of its neighbour,
+    /// distance in Å); None without pairs. From the half list when there is one, else the full.
+    pub fn closest_pair(&self, n: usize) -> Option<(usize, usize, f64)> {
+        let (offsets, neigh) = if self.half_offsets.len() == n + 1 {
+            (&self.half_offsets, &self.half_neigh)
+        } else if self.offsets.len() == n + 1 {
+            (&self.offsets, &self.neigh)
+        } else {
+            return None;
+        };
+        let mut best: Option<(usize, usize, f64)> = None;
+        for i in 0..n {
+            let xi = self.xall[i];
+            for &j in &neigh[offsets[i]..offsets[i + 1]] {
+                let xj = self.xall[j as usize];
+                let d2: f64 = (0..3).map(|d| (xi[d] - xj[d]).powi(2)).sum();
+                if best.is_none_or(|b| d2 < b.2 * b.2) {
+                    let owner = if (j as usize) < n {
+                        j as usize
+                    } else {
+                        self.ghost_owner[j as usize - n] as usize
+                    };
+                    best = Some((i, owner, d2.sqrt()));
+                }
+            }
+        }
+        best
+    }
+
     /// Positions of the local atoms at the last build (Å), for checkpoints.
     pub fn held_positions(&self) -> &[[f64; 3]] {
         &self.xhold

@@ -101,6 +101,7 @@ impl Simulation {
         let mut pot = EamForce::new(eam, &sys.species)?;
         let mut nl = NeighborList::default();
         nl.build(&mut sys, pot.cutoff() + nset.skin, 0);
+        crate::eval::check_no_overlap(&nl, sys.len())?;
         let out = pot.compute(&mut sys, &nl);
         let (fixes, mobile) = with_nve(sys.len(), fixes);
         let mut s = Simulation {

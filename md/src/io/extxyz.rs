@@ -178,6 +178,13 @@ fn read_frame(path: &Path, lines: &mut Lines) -> Result<Option<Frame>> {
             format!("expected the atom count, found '{}'", l0.trim()),
         )
     })?;
+    if n == 0 {
+        return Err(Error::parse(
+            path,
+            i0 + 1,
+            "expected at least one atom, found an atom count of 0",
+        ));
+    }
     let Some((i1, comment)) = lines.next() else {
         return Err(Error::parse(
             path,
@@ -299,7 +306,12 @@ fn read_frame(path: &Path, lines: &mut Lines) -> Result<Option<Frame>> {
                     )
                 };
                 match &mut data[ci] {
-                    Values::Real(v) => v.push(s.parse().map_err(|_| bad("a real number"))?),
+                    Values::Real(v) => v.push(
+                        s.parse::<f64>()
+                            .ok()
+                            .filter(|x| x.is_finite())
+                            .ok_or_else(|| bad("a finite real number"))?,
+                    ),
                     Values::Int(v) => v.push(s.parse().map_err(|_| bad("an integer"))?),
                     Values::Bool(v) => v.push(parse_bool(s).ok_or_else(|| bad("T or F"))?),
                     Values::Str(v) => v.push(s.to_string()),
@@ -327,6 +339,27 @@ fn read_frame(path: &Path, lines: &mut Lines) -> Result<Option<Frame>> {
         pos.ok_or_else(|| Error::parse(path, i1 + 1, "Properties: expected a pos:R:3 column"))?;
     frame.species = species;
     frame.positions = pos.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+    // what follows the frame is another frame (its atom count) or nothing: an atom line here
+    // means the count declared fewer atoms than the frame holds
+    while let Some((li, l)) = lines.peek() {
+        if l.trim().is_empty() {
+            lines.next();
+            continue;
+        }
+        if l.trim().parse::<usize>().is_err() {
+            return Err(Error::parse(
+                path,
+                li + 1,
+                format!(
+                    "expected the atom count of a next frame or the end of the file, found '{}' \
+                     (the frame at line {} declares {n} atoms: are there more?)",
+                    l.trim(),
+                    i0 + 1
+                ),
+            ));
+        }
+        break;
+    }
     Ok(Some(frame))
 }
 

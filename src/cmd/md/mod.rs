@@ -89,7 +89,8 @@ fn eval(a: &EvalArgs) -> Result<()> {
     let frame = read_extxyz(&a.config)?;
     let mut sys = md::eval::system_from_frame(&frame, &eam)
         .with_context(|| format!("{}", a.config.display()))?;
-    let out = md::eval::evaluate(&mut sys, &eam)?;
+    let out =
+        md::eval::evaluate(&mut sys, &eam).with_context(|| format!("{}", a.config.display()))?;
     let mut f = md::eval::result_frame(&sys, &out);
     // keep the input's positions (unwrapped) and any further arrays
     f.positions = frame.positions.clone();

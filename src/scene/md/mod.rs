@@ -526,6 +526,15 @@ pub fn load_text(path: &Path, text: &str) -> Result<Scene> {
         }
         None => (None, false),
     };
+    // two atoms at one point (bodies cut from one lattice that overlap): refused here, before
+    // the run's folder exists, not by the first force evaluation
+    {
+        let mut probe = sys.clone();
+        let mut nl = md::neighbor::NeighborList::default();
+        nl.build(&mut probe, eam.cut, 0);
+        md::eval::check_no_overlap(&nl, probe.len())
+            .map_err(|e| Error::file(path, format!("bodies: {e}")))?;
+    }
     // the outputs' size: rows of thermo.csv and frames of the trajectory
     let thermo_every = sf.run.thermo_every;
     let dump_every = sf.run.dump_every.unwrap_or(steps.max(1));
