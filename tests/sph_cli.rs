@@ -679,3 +679,66 @@ fn an_interrupted_study_stops_its_runs_and_the_same_command_finishes_it() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// One writer per output folder: a second run pointed at the folder of a running one is refused
+/// at once and changes nothing there (the first completes with all its frames); a fresh run in
+/// an old run's folder first removes the old run's outputs, so no old file is read with the new.
+#[test]
+fn a_running_folder_is_locked_and_a_fresh_run_replaces_an_old_one() {
+    let d = scratch("lock");
+    let long = TINY
+        .replace("end_time = \"4 ns\"", "end_time = \"30 ns\"")
+        .replace("interval = \"1 ns\"", "interval = \"5 ns\"");
+    let scene = write_scene(&d, "tiny.toml", &long);
+    let out = d.join("run");
+    let mut first = splat()
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+            "--threads",
+            "1",
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while !out.join("timeseries.csv").exists() {
+        assert!(t0.elapsed().as_secs() < 120, "the first run did not start");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let second = run(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let err = String::from_utf8_lossy(&second.stderr);
+    assert_eq!(second.status.code(), Some(1), "{err}");
+    assert!(err.contains("in use by another splat process"), "{err}");
+    assert!(first.wait().unwrap().success());
+    let s = summary(&out);
+    assert_eq!(s["status"], "completed");
+    let xdmf = read(&out, "fields.xdmf");
+    assert_eq!(xdmf.matches("<Time Value=").count(), 7, "0, 5, ..., 30 ns");
+    // a fresh, shorter run in the same folder: no frame, checkpoint or figure of the old one is left
+    std::fs::create_dir_all(out.join("figures")).unwrap();
+    std::fs::write(out.join("figures").join("old.png"), "x").unwrap();
+    let short = write_scene(&d, "short.toml", TINY);
+    ok(&[
+        "run",
+        short.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let xdmf = read(&out, "fields.xdmf");
+    assert_eq!(xdmf.matches("<Time Value=").count(), 5, "0, 1, ..., 4 ns");
+    assert!(!out.join("figures").join("old.png").exists());
+    assert!(summary(&out)["time_s"].as_f64().unwrap() < 5e-9);
+    let _ = std::fs::remove_dir_all(&d);
+}

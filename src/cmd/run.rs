@@ -430,7 +430,12 @@ fn run_sph(
     // scene when resuming). Building the particles checks the run's size, so a scene too large
     // for this machine is refused before its folder exists.
     let impact = ImpactDiagnostics::new(&sc.build_particles(&scene_file)?, &sc.config, &names);
-    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    // one writer per folder, taken before anything in it is touched; a fresh run first removes
+    // what an earlier run of the folder wrote under the names a run writes
+    let _lock = crate::output::lock::lock(&dir)?;
+    if resume.is_none() {
+        crate::output::lock::clear_outputs(&dir, SPH_OUTPUTS)?;
+    }
     let resumed = resume.is_some();
     let (mut sim, rs, fields, ts) = start(&sc, &scene_file, &dir, resume, &names, &impact)?;
     let wall0 = rs.wall_seconds;
@@ -584,6 +589,22 @@ fn interrupted(mut run: Run, sim: &Simulation, wall: f64, threads: usize, sig: i
         dir.display()
     )
 }
+
+/// What a run writes into its folder (files and folders), removed from the folder of an earlier
+/// run before a fresh one starts there.
+const SPH_OUTPUTS: &[&str] = &[
+    "checkpoint.h5",
+    "fields.h5",
+    "fields.h5.part",
+    "fields.xdmf",
+    "fields_last.xdmf",
+    "summary.json",
+    "timeseries.csv",
+    "probes.csv",
+    crate::output::probes::STATE_FILE,
+    "tracers.csv",
+    "figures",
+];
 
 /// The end of a run (completed or failed): the final sample in every output, the checkpoint of
 /// a completed run, `summary.json`, the figures and the printed summary; an error when the run

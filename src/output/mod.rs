@@ -8,6 +8,7 @@ pub mod fields;
 pub mod figures;
 pub mod impact;
 pub mod json;
+pub mod lock;
 pub mod md_checkpoint;
 pub mod md_figures;
 pub mod md_lammps;

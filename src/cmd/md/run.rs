@@ -31,6 +31,9 @@ pub fn run_text(
 ) -> Result<PathBuf> {
     let sc = load_text(path, text)?;
     let dir = out_dir(&sc.name, out, "")?;
+    let _lock = crate::output::lock::lock(&dir).map_err(|e| Error::Invalid(format!("{e:#}")))?;
+    crate::output::lock::clear_outputs(&dir, MD_OUTPUTS)
+        .map_err(|e| Error::Invalid(format!("{e:#}")))?;
     in_pool(threads, || run_scene(sc, &dir, quiet, None, stop_after))?;
     Ok(dir)
 }
@@ -44,6 +47,13 @@ pub fn resume(
     quiet: bool,
     stop_after: Option<u64>,
 ) -> Result<PathBuf> {
+    if !dir.is_dir() {
+        return Err(Error::Invalid(format!(
+            "{}: no such run folder to resume",
+            dir.display()
+        )));
+    }
+    let _lock = crate::output::lock::lock(dir).map_err(|e| Error::Invalid(format!("{e:#}")))?;
     let ck = Checkpoint::read(dir)?;
     let sc = load_text(&ck.header.scene_path, &ck.header.scene_text)?;
     in_pool(threads, || run_scene(sc, dir, quiet, Some(ck), stop_after))?;
@@ -58,6 +68,17 @@ fn in_pool(threads: Option<usize>, f: impl FnOnce() -> Result<()> + Send) -> Res
         .map_err(|e| Error::Invalid(format!("thread pool: {e}")))?;
     pool.install(f)
 }
+
+/// What an MD run writes into its folder besides the analysis files, removed from the folder of
+/// an earlier run before a fresh one starts there.
+const MD_OUTPUTS: &[&str] = &[
+    md_checkpoint::FILE,
+    TRAJ_PARTIAL,
+    "traj.extxyz",
+    "final.extxyz",
+    "thermo.csv",
+    "summary.json",
+];
 
 /// Name of the trajectory while the run is going (renamed to `traj.extxyz` at the end).
 const TRAJ_PARTIAL: &str = "traj.extxyz.partial";

@@ -218,6 +218,8 @@ impl Runner {
 
     /// Run all variants (reusing finished ones), `jobs` at a time; records in variant order.
     pub fn run(&self, variants: &[Variant]) -> Result<Vec<RunRecord>> {
+        // one study per folder (each variant's own run locks its folder as well)
+        let _lock = crate::output::lock::lock(&self.out)?;
         std::fs::create_dir_all(self.out.join("runs"))
             .with_context(|| format!("creating {}", self.out.join("runs").display()))?;
         crate::cmd::signals::install()?;
