@@ -170,6 +170,18 @@ fn stopped_and_resumed_run_is_identical_to_an_uninterrupted_one() {
         err.contains("checkpoint.md") && err.contains("not a valid MD checkpoint"),
         "{err}"
     );
+    // so is one with 20 bytes overwritten in its arrays: the checksum no longer matches
+    let mut damaged = bytes.clone();
+    let at = damaged.len() - 200;
+    damaged[at..at + 20].copy_from_slice(&[0x11; 20]);
+    std::fs::write(&p, &damaged).unwrap();
+    let o = splat().args(["run", "--resume"]).arg(&c).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(
+        err.contains("checkpoint.md") && err.contains("checksum does not match"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&root).ok();
 }
 

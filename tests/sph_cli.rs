@@ -742,3 +742,36 @@ fn a_running_folder_is_locked_and_a_fresh_run_replaces_an_old_one() {
     assert!(summary(&out)["time_s"].as_f64().unwrap() < 5e-9);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A checkpoint with 20 bytes overwritten is refused on resume (its checksum no longer matches),
+/// in one line naming the file; the folder's other outputs are left as they were.
+#[test]
+fn a_damaged_checkpoint_is_refused_on_resume() {
+    let d = scratch("damaged");
+    let scene = write_scene(&d, "tiny.toml", TINY);
+    let out = d.join("run");
+    ok(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--stop-after-steps",
+        "50",
+    ]);
+    let p = out.join("checkpoint.h5");
+    let mut bytes = std::fs::read(&p).unwrap();
+    let at = bytes.len() / 2;
+    bytes[at..at + 20].copy_from_slice(&[0x11; 20]);
+    std::fs::write(&p, &bytes).unwrap();
+    let o = run(&["run", "--resume", out.to_str().unwrap(), "--quiet"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("checkpoint.h5") && err.contains("checksum does not match"),
+        "{err}"
+    );
+    assert!(!out.join("summary.json").exists());
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -11,13 +11,62 @@
 //! `cohesive_energy`, `contact_damping_heat` (absent in older checkpoints: 0), group `/cohesive` with the cohesive pair histories (datasets `id_a`, `id_b`
 //! (u32), `mirror`, `released` (u8), `area`, `delta_max` (f64), one entry per pair in key order;
 //! empty without a cohesive law), and group `/run` with the bookkeeping.
+//!
+//! Integrity: every dataset and attribute is checksummed as it is written (CRC-32 of its path and
+//! bytes); the CRC-32 of those, in path order, is the root attribute `checksum`. Reading
+//! recomputes it from what it read and refuses a checkpoint whose checksum is missing or differs
+//! (a damaged or edited file), so a resume never continues from other numbers than were saved.
 
 use super::tmp_name;
 use anyhow::{bail, Context, Result};
 use hdf5_metno as hdf5;
 use nalgebra::{Matrix3, Vector3};
 use sph::{CohesivePair, Particles, SimState};
+use std::cell::RefCell;
+use std::collections::BTreeMap;
 use std::path::Path;
+
+thread_local! {
+    /// The checksums of the items written or read so far by this thread's checkpoint write or
+    /// read (path → CRC-32); `None` outside one.
+    static SUMS: RefCell<Option<BTreeMap<String, u32>>> = const { RefCell::new(None) };
+}
+
+/// The bytes of a slice of plain numbers (f64, u64, u32, u8), for the checksum.
+fn bytes_of<T: hdf5::H5Type + Copy>(d: &[T]) -> &[u8] {
+    // SAFETY: the H5Type numbers stored here have no padding and every bit pattern is a valid u8;
+    // the slice lives as long as `d`
+    unsafe { std::slice::from_raw_parts(d.as_ptr().cast::<u8>(), std::mem::size_of_val(d)) }
+}
+
+/// Record the checksum of item `name` of group `g` (a no-op outside a checkpoint write or read).
+fn sum(g: &hdf5::Group, name: &str, bytes: &[u8]) {
+    SUMS.with(|s| {
+        if let Some(m) = s.borrow_mut().as_mut() {
+            let path = format!("{}/{name}", g.name());
+            let mut h = crc32fast::Hasher::new();
+            h.update(path.as_bytes());
+            h.update(bytes);
+            m.insert(path, h.finalize());
+        }
+    });
+}
+
+/// Start collecting checksums.
+fn sums_begin() {
+    SUMS.with(|s| *s.borrow_mut() = Some(BTreeMap::new()));
+}
+
+/// Stop collecting; the checksum of everything recorded.
+fn sums_end() -> u32 {
+    let m = SUMS.with(|s| s.borrow_mut().take()).unwrap_or_default();
+    let mut h = crc32fast::Hasher::new();
+    for (k, v) in &m {
+        h.update(k.as_bytes());
+        h.update(&v.to_le_bytes());
+    }
+    h.finalize()
+}
 
 /// The run's bookkeeping saved with the solver state.
 #[derive(Debug, Clone, PartialEq)]
@@ -84,30 +133,37 @@ fn put_f64(g: &hdf5::Group, name: &str, data: &[f64], cols: usize) -> Result<()>
         g.new_dataset::<f64>().shape((rows, cols)).create(name)?
     };
     ds.write_raw(data)?;
+    sum(g, name, bytes_of(data));
     Ok(())
 }
 
-fn put<T: hdf5::H5Type>(g: &hdf5::Group, name: &str, data: &[T]) -> Result<()> {
+fn put<T: hdf5::H5Type + Copy>(g: &hdf5::Group, name: &str, data: &[T]) -> Result<()> {
     let ds = g.new_dataset::<T>().shape(data.len()).create(name)?;
     ds.write_raw(data)?;
+    sum(g, name, bytes_of(data));
     Ok(())
 }
 
 fn attr_f64(g: &hdf5::Group, name: &str, v: f64) -> Result<()> {
     g.new_attr::<f64>().create(name)?.write_scalar(&v)?;
+    sum(g, name, &v.to_le_bytes());
     Ok(())
 }
 
 fn attr_u64(g: &hdf5::Group, name: &str, v: u64) -> Result<()> {
     g.new_attr::<u64>().create(name)?.write_scalar(&v)?;
+    sum(g, name, &v.to_le_bytes());
     Ok(())
 }
 
-fn get<T: hdf5::H5Type>(g: &hdf5::Group, name: &str) -> Result<Vec<T>> {
-    g.dataset(name)
+fn get<T: hdf5::H5Type + Copy>(g: &hdf5::Group, name: &str) -> Result<Vec<T>> {
+    let v = g
+        .dataset(name)
         .with_context(|| format!("dataset `{name}` missing"))?
         .read_raw::<T>()
-        .with_context(|| format!("reading dataset `{name}`"))
+        .with_context(|| format!("reading dataset `{name}`"))?;
+    sum(g, name, bytes_of(&v));
+    Ok(v)
 }
 
 fn get_vec3(g: &hdf5::Group, name: &str, n: usize) -> Result<Vec<Vector3<f64>>> {
@@ -136,7 +192,7 @@ fn get_mat3(g: &hdf5::Group, name: &str, n: usize) -> Result<Vec<Matrix3<f64>>> 
     Ok(f.chunks(9).map(Matrix3::from_row_slice).collect())
 }
 
-fn get_n<T: hdf5::H5Type>(g: &hdf5::Group, name: &str, n: usize) -> Result<Vec<T>> {
+fn get_n<T: hdf5::H5Type + Copy>(g: &hdf5::Group, name: &str, n: usize) -> Result<Vec<T>> {
     let v = get::<T>(g, name)?;
     if v.len() != n {
         bail!("dataset `{name}` has {} values, expected {n}", v.len());
@@ -145,17 +201,21 @@ fn get_n<T: hdf5::H5Type>(g: &hdf5::Group, name: &str, n: usize) -> Result<Vec<T
 }
 
 fn a_f64(g: &hdf5::Group, name: &str) -> Result<f64> {
-    g.attr(name)
+    let v = g
+        .attr(name)
         .with_context(|| format!("attribute `{name}` missing"))?
-        .read_scalar::<f64>()
-        .map_err(Into::into)
+        .read_scalar::<f64>()?;
+    sum(g, name, &v.to_le_bytes());
+    Ok(v)
 }
 
 fn a_u64(g: &hdf5::Group, name: &str) -> Result<u64> {
-    g.attr(name)
+    let v = g
+        .attr(name)
         .with_context(|| format!("attribute `{name}` missing"))?
-        .read_scalar::<u64>()
-        .map_err(Into::into)
+        .read_scalar::<u64>()?;
+    sum(g, name, &v.to_le_bytes());
+    Ok(v)
 }
 
 impl Checkpoint {
@@ -166,6 +226,7 @@ impl Checkpoint {
         {
             let f =
                 hdf5::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+            sums_begin();
             put::<u8>(&f, "scene", self.scene.as_bytes())?;
             put::<u8>(&f, "scene_file", self.scene_file.as_bytes())?;
             // tools, body force, thermal boundaries (sph::tool::ProcessState) as JSON: floats
@@ -251,6 +312,7 @@ impl Checkpoint {
                 .shape((run.timeseries_rows.len(), ncol))
                 .create("timeseries_rows")?;
             ds.write_raw(&flat[..])?;
+            sum(&r, "timeseries_rows", bytes_of(&flat));
             attr_f64(&r, "next_timeseries", run.next_timeseries)?;
             attr_f64(&r, "next_frame", run.next_frame)?;
             attr_f64(&r, "next_checkpoint", run.next_checkpoint)?;
@@ -264,6 +326,10 @@ impl Checkpoint {
             put_f64(&r, "initial_height", &run.initial_height, 1)?;
             put_f64(&r, "initial_centre", &run.initial_centre, 1)?;
             put_f64(&r, "initial_top", &run.initial_top, 1)?;
+            let checksum = sums_end();
+            f.new_attr::<u32>()
+                .create("checksum")?
+                .write_scalar(&checksum)?;
             f.flush()?;
         }
         std::fs::rename(&tmp, &path)
@@ -284,7 +350,30 @@ impl Checkpoint {
     }
 
     fn read_file(path: &Path) -> Result<Checkpoint> {
+        sums_begin();
+        let read = Self::read_items(path);
+        let got = sums_end();
+        let (ck, stored) = read?;
+        match stored {
+            Some(s) if s == got => Ok(ck),
+            Some(_) => bail!(
+                "its checksum does not match its content: the file is damaged or was edited \
+                 (start the run again)"
+            ),
+            None => bail!(
+                "it has no checksum (written by an older splat, or damaged): start the run again"
+            ),
+        }
+    }
+
+    /// The checkpoint's content and its stored checksum (None when absent), with the checksums
+    /// of what was read recorded.
+    fn read_items(path: &Path) -> Result<(Checkpoint, Option<u32>)> {
         let f = hdf5::File::open(path)?;
+        let stored = f
+            .attr("checksum")
+            .ok()
+            .and_then(|a| a.read_scalar::<u32>().ok());
         let text = |name: &str| -> Result<String> {
             String::from_utf8(get::<u8>(&f, name)?)
                 .with_context(|| format!("`{name}` is not UTF-8"))
@@ -409,11 +498,14 @@ impl Checkpoint {
             initial_centre: get::<f64>(&r, "initial_centre")?,
             initial_top: get::<f64>(&r, "initial_top")?,
         };
-        Ok(Checkpoint {
-            scene,
-            scene_file,
-            state,
-            run,
-        })
+        Ok((
+            Checkpoint {
+                scene,
+                scene_file,
+                state,
+                run,
+            },
+            stored,
+        ))
     }
 }

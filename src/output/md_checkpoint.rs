@@ -7,7 +7,9 @@
 //! Layout: the 8 bytes `SPLATMD1`, a little-endian u64 header length, a JSON header, then the
 //! arrays x, v, f, xhold as little-endian f64 triples (Å, Å/ps, eV/Å, Å), 3·N values each. Floating-point
 //! numbers inside the header are written in their shortest round-trip form and read back exactly.
-//! The file is written to a temporary name and renamed, so a kill never leaves half of one.
+//! The file is written to a temporary name and renamed, so a kill never leaves half of one. It
+//! ends with the CRC-32 of all the bytes before it (4 bytes, little-endian); a file whose
+//! checksum does not match (damaged or edited) is refused.
 
 use md::sim::MdState;
 use md::{Error, Result};
@@ -15,7 +17,9 @@ use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-const MAGIC: &[u8; 8] = b"SPLATMD1";
+const MAGIC: &[u8; 8] = b"SPLATMD2";
+/// Bytes of the trailing checksum: the CRC-32 of everything before it, little-endian.
+const TRAILER: usize = 4;
 /// Bytes per atom: four f64 triples.
 const ROW: usize = 96;
 /// File name inside a run's output folder.
@@ -74,6 +78,8 @@ impl Checkpoint {
         put_vecs(&mut buf, &self.state.v);
         put_vecs(&mut buf, &self.state.f);
         put_vecs(&mut buf, &self.state.xhold);
+        let crc = crc32fast::hash(&buf);
+        buf.extend_from_slice(&crc.to_le_bytes());
         let mut f = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
         f.write_all(&buf).map_err(|e| Error::io(&tmp, e))?;
         f.sync_all().map_err(|e| Error::io(&tmp, e))?;
@@ -86,8 +92,19 @@ impl Checkpoint {
         let path = dir.join(FILE);
         let bytes = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
         let bad = |what: String| Error::file(&path, format!("not a valid MD checkpoint: {what}"));
-        if bytes.len() < 16 || &bytes[..8] != MAGIC {
-            return Err(bad("it does not start with SPLATMD1".into()));
+        if bytes.len() < 16 + TRAILER || &bytes[..8] != MAGIC {
+            return Err(bad(
+                "it does not start with SPLATMD2 (an older splat's, or not a checkpoint)".into(),
+            ));
+        }
+        let (bytes, trailer) = bytes.split_at(bytes.len() - TRAILER);
+        let stored = u32::from_le_bytes(trailer.try_into().unwrap_or([0; 4]));
+        if crc32fast::hash(bytes) != stored {
+            return Err(bad(
+                "its checksum does not match its content: the file is damaged or was edited \
+                 (start the run again)"
+                    .into(),
+            ));
         }
         let hl = u64::from_le_bytes(bytes[8..16].try_into().unwrap_or([0; 8])) as usize;
         let hend = 16usize
