@@ -775,3 +775,44 @@ fn a_damaged_checkpoint_is_refused_on_resume() {
     assert!(!out.join("summary.json").exists());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A resume refuses to continue when a file the scene read (here its cohesive-law file) changed
+/// since the run started, naming the file; restored, the run resumes.
+#[test]
+fn a_resume_refuses_a_changed_law_file() {
+    let d = scratch("deps");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
+    std::fs::create_dir_all(d.join("cohesive")).unwrap();
+    let law = d.join("cohesive/al_al_111_2.5um.toml");
+    std::fs::copy(root.join("cohesive/al_al_111_2.5um.toml"), &law).unwrap();
+    let scene = d.join("s.toml");
+    std::fs::copy(root.join("seed000_al12si_mild_steel_fast.toml"), &scene).unwrap();
+    let out = d.join("run");
+    ok(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--set",
+        "solver.end_time=\"2 ns\"",
+        "--set",
+        "output.checkpoint_interval=\"0.05 ns\"",
+        "--stop-after-steps",
+        "40",
+    ]);
+    let original = std::fs::read_to_string(&law).unwrap();
+    std::fs::write(&law, format!("{original}\n# edited\n")).unwrap();
+    let o = run(&["run", "--resume", out.to_str().unwrap(), "--quiet"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("al_al_111_2.5um.toml") && err.contains("changed since the run"),
+        "{err}"
+    );
+    std::fs::write(&law, original).unwrap();
+    ok(&["run", "--resume", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(summary(&out)["status"], "completed");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -75,6 +75,15 @@ fn run(a: &Args) -> Result<()> {
             return crate::cmd::md::resume(dir, a);
         }
         let ck = Checkpoint::read(dir)?;
+        if let Some((path, was, now)) = crate::scene::deps::changed(&ck.depends) {
+            bail!(
+                "{path}: {} since the run in {} started (CRC-32 {was:08x}{}); resuming would mix \
+                 two versions of it in one run: restore it or start the run again",
+                if now.is_some() { "changed" } else { "is gone" },
+                dir.display(),
+                now.map_or(String::new(), |c| format!(", now {c:08x}"))
+            );
+        }
         let table = scene::parse_toml(&ck.scene_file, &ck.scene)?;
         let sc = SphScene::from_table(&ck.scene_file, &table)?;
         let (text, file) = (ck.scene.clone(), ck.scene_file.clone());
@@ -247,6 +256,7 @@ impl Run<'_> {
         Checkpoint {
             scene: self.scene_text.clone(),
             scene_file: self.scene_file.clone(),
+            depends: self.sc.depends.clone(),
             state: sim.state(),
             run: self.rs.clone(),
         }

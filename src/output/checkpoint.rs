@@ -103,6 +103,9 @@ pub struct Checkpoint {
     pub scene: String,
     /// The scene file it came from (for messages).
     pub scene_file: String,
+    /// The files the scene read besides itself, with their checksums when the run started
+    /// (`scene::deps`; empty in checkpoints of versions without it).
+    pub depends: Vec<crate::scene::deps::Dependency>,
     pub state: SimState,
     pub run: RunState,
 }
@@ -229,6 +232,8 @@ impl Checkpoint {
             sums_begin();
             put::<u8>(&f, "scene", self.scene.as_bytes())?;
             put::<u8>(&f, "scene_file", self.scene_file.as_bytes())?;
+            let depends = serde_json::to_string(&self.depends)?;
+            put::<u8>(&f, "depends_json", depends.as_bytes())?;
             // tools, body force, thermal boundaries (sph::tool::ProcessState) as JSON: floats
             // round-trip exactly
             let process = serde_json::to_string(&self.state.process)?;
@@ -380,6 +385,12 @@ impl Checkpoint {
         };
         let scene = text("scene")?;
         let scene_file = text("scene_file")?;
+        let depends = if f.link_exists("depends_json") {
+            serde_json::from_str(&text("depends_json")?)
+                .context("`depends_json` is not a list of files")?
+        } else {
+            Vec::new()
+        };
         let g = f.group("particles")?;
         let n = get::<f64>(&g, "m")?.len();
         let p = Particles {
@@ -502,6 +513,7 @@ impl Checkpoint {
             Checkpoint {
                 scene,
                 scene_file,
+                depends,
                 state,
                 run,
             },

@@ -32,6 +32,9 @@ pub struct Header {
     pub scene_path: PathBuf,
     /// The scene file's text when the run started.
     pub scene_text: String,
+    /// The files the scene read besides itself (the potential), with their checksums.
+    #[serde(default)]
+    pub depends: Vec<crate::scene::deps::Dependency>,
     pub step: u64,
     pub ago: u64,
     pub last_build: u64,
@@ -163,6 +166,7 @@ mod tests {
         let v = |k: f64| vec![[0.1 * k, -1.0 / 3.0, 1e-300], [f64::MAX, 2.5, -0.0]];
         let ck = Checkpoint {
             header: Header {
+                depends: Vec::new(),
                 scene_path: "cases/x.toml".into(),
                 scene_text: "name = \"x\"\n".into(),
                 step: 42,
@@ -195,10 +199,13 @@ mod tests {
         let bytes = std::fs::read(&p).unwrap();
         std::fs::write(&p, &bytes[..bytes.len() - 8]).unwrap();
         let e = Checkpoint::read(&dir).unwrap_err().to_string();
-        assert!(e.contains("checkpoint.md") && e.contains("expected"), "{e}");
+        assert!(
+            e.contains("checkpoint.md") && e.contains("checksum does not match"),
+            "{e}"
+        );
         std::fs::write(&p, b"hello").unwrap();
         let e = Checkpoint::read(&dir).unwrap_err().to_string();
-        assert!(e.contains("SPLATMD1"), "{e}");
+        assert!(e.contains("SPLATMD2"), "{e}");
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -2,6 +2,7 @@
 //! file, the key path and what was expected. Every key is documented in `cases/README.md`.
 
 pub mod bezier;
+pub mod deps;
 pub mod elongated;
 pub mod irregular;
 pub mod md;

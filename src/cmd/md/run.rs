@@ -55,6 +55,15 @@ pub fn resume(
     }
     let _lock = crate::output::lock::lock(dir).map_err(|e| Error::Invalid(format!("{e:#}")))?;
     let ck = Checkpoint::read(dir)?;
+    if let Some((path, was, now)) = crate::scene::deps::changed(&ck.header.depends) {
+        return Err(Error::Invalid(format!(
+            "{path}: {} since the run in {} started (CRC-32 {was:08x}{}); resuming would mix two \
+             versions of it in one run: restore it or start the run again",
+            if now.is_some() { "changed" } else { "is gone" },
+            dir.display(),
+            now.map_or(String::new(), |c| format!(", now {c:08x}"))
+        )));
+    }
     let sc = load_text(&ck.header.scene_path, &ck.header.scene_text)?;
     in_pool(threads, || run_scene(sc, dir, quiet, Some(ck), stop_after))?;
     Ok(dir.to_path_buf())
@@ -188,6 +197,7 @@ fn run_scene(
             header: Header {
                 scene_path: sc.path.clone(),
                 scene_text: sc.text.clone(),
+                depends: sc.depends.clone(),
                 step: st.step,
                 ago: st.ago,
                 last_build: st.last_build,

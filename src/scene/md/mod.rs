@@ -230,6 +230,8 @@ pub fn build_fixes(specs: &[FixSpec]) -> Vec<Box<dyn Fix>> {
 
 /// A scene ready to run.
 pub struct Scene {
+    /// The files the scene read besides itself (the potential), with their checksums.
+    pub depends: Vec<crate::scene::deps::Dependency>,
     pub name: String,
     pub description: String,
     pub eam: Eam,
@@ -271,6 +273,7 @@ pub fn load_text(path: &Path, text: &str) -> Result<Scene> {
     }
     let pot = crate::scene::potential::resolve(path, &sf.potential);
     let eam = Eam::read(&pot).map_err(|e| Error::file(path, format!("potential: {e}")))?;
+    let depends = crate::scene::deps::collect(|| crate::scene::deps::record_file(&pot)).1;
     let dt = quantity(path, "run.timestep", &sf.run.timestep, Dim::Time)?;
     if dt <= 0.0 {
         return Err(Error::file(path, "run.timestep: must be positive"));
@@ -571,6 +574,7 @@ pub fn load_text(path: &Path, text: &str) -> Result<Scene> {
         }
     }
     Ok(Scene {
+        depends,
         name: sf.name,
         description: sf.description,
         eam,

@@ -258,6 +258,7 @@ fn read_law_file(ct: &Table) -> Res<CohesiveLaw> {
         .unwrap_or(std::path::Path::new(""))
         .join(f);
     let cf = bridge::cohesive_file::CohesiveFile::read(&path).map_err(|e| ct.err("file", e))?;
+    crate::scene::deps::record_file(&path);
     let use_ = ct.opt_choice("use", &["raw", "scaled"])?;
     let fit = ct.opt_choice("fit", &["dugdale", "bilinear", "exponential"])?;
     cf.law(use_, fit)

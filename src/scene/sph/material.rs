@@ -103,6 +103,7 @@ fn read_material_file(m: &Table, key: &str) -> Res<Material> {
             format!("cannot read material card {}: {e}", path.display()),
         )
     })?;
+    crate::scene::deps::record(&path, text.as_bytes());
     let label = path.display().to_string();
     let card = crate::scene::parse_toml(&label, &text)?;
     let Some(toml::Value::Table(base)) = card.get("material") else {

@@ -47,6 +47,8 @@ use sph::{Material, Particles, SolverConfig};
 /// A complete SPH scene, in SI.
 #[derive(Debug, Clone)]
 pub struct SphScene {
+    /// The files the scene read besides itself, with their checksums (`scene::deps`).
+    pub depends: Vec<crate::scene::deps::Dependency>,
     pub name: String,
     pub description: String,
     /// 2 or 3.
@@ -110,6 +112,13 @@ impl SphScene {
     /// `[scaling]` is recorded in [`SphScene::process`] but not applied (that is
     /// [`process::apply_scaling`]).
     pub fn from_table(file: &str, t: &toml::Table) -> Res<SphScene> {
+        let (scene, depends) = crate::scene::deps::collect(|| Self::from_table_reading(file, t));
+        let mut scene = scene?;
+        scene.depends = depends;
+        Ok(scene)
+    }
+
+    fn from_table_reading(file: &str, t: &toml::Table) -> Res<SphScene> {
         let root = Table::root(file, t);
         root.allow(TOP_LEVEL)?;
         let (name, description) = read_header(&root)?;
@@ -138,6 +147,7 @@ impl SphScene {
         }
         process.tracers = tracer::read(&root, dim, &names)?;
         let scene = SphScene {
+            depends: Vec::new(),
             name,
             description,
             dim,

@@ -130,6 +130,7 @@ fn read_stl(m: &Table, dx: f64, scene_dir: &Path) -> Res<ToolShape> {
         .unwrap_or(vec![0.0; 3]));
     let bytes = std::fs::read(&path)
         .map_err(|e| m.err("file", format!("cannot read {}: {e}", path.display())))?;
+    crate::scene::deps::record(&path, &bytes);
     let mut mesh = TriMesh::from_stl(&bytes, scale, offset)
         .map_err(|e| m.err("file", format!("{}: {e}", path.display())))?;
     mesh.rebin(dx);
