@@ -551,3 +551,42 @@ fn inconsistent_configurations_are_refused_at_the_line_or_by_atom() {
         &run,
     );
 }
+
+/// A fixed CNA cutoff that would take millions of neighbours per atom (and ghosts without bound)
+/// is refused with the largest sensible cutoff for the configuration.
+#[test]
+fn a_cna_cutoff_without_bound_is_refused() {
+    let d = scratch("cna");
+    let cfg = d.join("cu.xyz");
+    let o = splat(&[
+        "md",
+        "build",
+        "--a",
+        "3.615",
+        "--species",
+        "Cu:63.55:1",
+        "--reps",
+        "3",
+        "3",
+        "3",
+        "--output",
+        cfg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let out = d.join("cna.xyz");
+    refused(
+        &[
+            "md",
+            "cna",
+            "--mode",
+            "fixed",
+            "--cutoff",
+            "1e6",
+            "--output",
+            out.to_str().unwrap(),
+            cfg.to_str().unwrap(),
+        ],
+        &["--cutoff", "neighbours per atom", "expected at most"],
+        &out,
+    );
+}

@@ -35,6 +35,9 @@ pub struct CnaArgs {
     pub output: PathBuf,
 }
 
+/// Most neighbours per atom a fixed CNA cutoff may take (several times the first shell's 12-14).
+const MAX_CNA_NEIGHBOURS: f64 = 200.0;
+
 /// Run `splat md cna`.
 pub fn cna_command(args: CnaArgs) -> anyhow::Result<()> {
     let mode = match (args.mode, args.cutoff) {
@@ -54,6 +57,36 @@ pub fn cna_command(args: CnaArgs) -> anyhow::Result<()> {
                 args.config.display(),
                 ["x", "y", "z"][d],
                 frame.cell[d]
+            );
+        }
+    }
+    if let Mode::Fixed { cutoff } = mode {
+        // the neighbours a cutoff takes, at the configuration's mean density (the cell, or the
+        // atoms' bounding box along free axes): a CNA cutoff lies between the first and second
+        // shells (12-14 neighbours), and a huge one would ask for ghosts and pairs without bound
+        let n = frame.positions.len() as f64;
+        let extent = |d: usize| {
+            if frame.pbc[d] {
+                frame.cell[d]
+            } else {
+                let (lo, hi) = frame
+                    .positions
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+                        (l.min(p[d]), h.max(p[d]))
+                    });
+                (hi - lo).max(1.0)
+            }
+        };
+        let density = n / (extent(0) * extent(1) * extent(2));
+        let neighbours = density * 4.0 / 3.0 * std::f64::consts::PI * cutoff.powi(3);
+        if neighbours > MAX_CNA_NEIGHBOURS {
+            let first = (MAX_CNA_NEIGHBOURS / (density * 4.0 / 3.0 * std::f64::consts::PI)).cbrt();
+            bail!(
+                "--cutoff {cutoff} Å takes about {neighbours:.3e} neighbours per atom in {}: a \
+                 CNA cutoff lies between the first and second neighbour shells (12-14 \
+                 neighbours); expected at most {first:.2} Å here",
+                args.config.display()
             );
         }
     }
