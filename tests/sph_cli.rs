@@ -816,3 +816,53 @@ fn a_resume_refuses_a_changed_law_file() {
     assert_eq!(summary(&out)["status"], "completed");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A run started with a relative scene path resumes from any directory: the checkpoint keeps the
+/// scene's absolute path, so the files it names relative to itself (a cohesive-law file) are found.
+#[test]
+fn a_run_started_from_a_relative_path_resumes_from_another_directory() {
+    let d = scratch("relpath");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
+    std::fs::create_dir_all(d.join("cohesive")).unwrap();
+    std::fs::copy(
+        root.join("cohesive/al_al_111_2.5um.toml"),
+        d.join("cohesive/al_al_111_2.5um.toml"),
+    )
+    .unwrap();
+    std::fs::copy(
+        root.join("seed000_al12si_mild_steel_fast.toml"),
+        d.join("s.toml"),
+    )
+    .unwrap();
+    let o = splat()
+        .current_dir(&d)
+        .args([
+            "run",
+            "s.toml",
+            "--out",
+            "run",
+            "--quiet",
+            "--set",
+            "solver.end_time=\"2 ns\"",
+            "--set",
+            "output.checkpoint_interval=\"0.05 ns\"",
+            "--stop-after-steps",
+            "40",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = splat()
+        .current_dir("/")
+        .args([
+            "run",
+            "--resume",
+            d.join("run").to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(summary(&d.join("run"))["status"], "completed");
+    let _ = std::fs::remove_dir_all(&d);
+}

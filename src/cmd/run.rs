@@ -255,7 +255,10 @@ impl Run<'_> {
         self.process.write(&self.dir)?;
         Checkpoint {
             scene: self.scene_text.clone(),
-            scene_file: self.scene_file.clone(),
+            // absolute, so that a resume from another directory finds the files the scene
+            // names relative to itself
+            scene_file: std::fs::canonicalize(&self.scene_file)
+                .map_or_else(|_| self.scene_file.clone(), |p| p.display().to_string()),
             depends: self.sc.depends.clone(),
             state: sim.state(),
             run: self.rs.clone(),

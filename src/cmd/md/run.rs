@@ -195,7 +195,8 @@ fn run_scene(
         let st = sim.state();
         Checkpoint {
             header: Header {
-                scene_path: sc.path.clone(),
+                // absolute: a resume from another directory resolves the potential the same way
+                scene_path: std::fs::canonicalize(&sc.path).unwrap_or_else(|_| sc.path.clone()),
                 scene_text: sc.text.clone(),
                 depends: sc.depends.clone(),
                 step: st.step,
