@@ -776,17 +776,24 @@ fn a_damaged_checkpoint_is_refused_on_resume() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
-/// A resume refuses to continue when a file the scene read (here its cohesive-law file) changed
-/// since the run started, naming the file; restored, the run resumes.
-#[test]
-fn a_resume_refuses_a_changed_law_file() {
-    let d = scratch("deps");
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
+/// The fast Al-12Si case and its cohesive-law file, copied into `d` (`s.toml`,
+/// `cohesive/al_al_111_2.5um.toml`, which the scene names relative to itself); their paths.
+fn scene_with_a_law_file(d: &Path) -> (PathBuf, PathBuf) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
     std::fs::create_dir_all(d.join("cohesive")).unwrap();
     let law = d.join("cohesive/al_al_111_2.5um.toml");
     std::fs::copy(root.join("cohesive/al_al_111_2.5um.toml"), &law).unwrap();
     let scene = d.join("s.toml");
     std::fs::copy(root.join("seed000_al12si_mild_steel_fast.toml"), &scene).unwrap();
+    (scene, law)
+}
+
+/// A resume refuses to continue when a file the scene read (here its cohesive-law file) changed
+/// since the run started, naming the file; restored, the run resumes.
+#[test]
+fn a_resume_refuses_a_changed_law_file() {
+    let d = scratch("deps");
+    let (scene, law) = scene_with_a_law_file(&d);
     let out = d.join("run");
     ok(&[
         "run",
@@ -822,18 +829,7 @@ fn a_resume_refuses_a_changed_law_file() {
 #[test]
 fn a_run_started_from_a_relative_path_resumes_from_another_directory() {
     let d = scratch("relpath");
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
-    std::fs::create_dir_all(d.join("cohesive")).unwrap();
-    std::fs::copy(
-        root.join("cohesive/al_al_111_2.5um.toml"),
-        d.join("cohesive/al_al_111_2.5um.toml"),
-    )
-    .unwrap();
-    std::fs::copy(
-        root.join("seed000_al12si_mild_steel_fast.toml"),
-        d.join("s.toml"),
-    )
-    .unwrap();
+    scene_with_a_law_file(&d);
     let o = splat()
         .current_dir(&d)
         .args([
